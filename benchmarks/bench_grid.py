@@ -17,7 +17,7 @@ import numpy as np
 import numpy_pk
 
 from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, hertz_exact, solve_grid
-from tcontact.grid import cell_size, make_grid
+from tcontact.normal.grid import cell_size, make_grid
 
 Q = 100e3
 CASES = {"300/300": (0.3, 0.3), "460/300": (0.46, 0.3)}

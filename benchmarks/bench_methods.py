@@ -5,7 +5,7 @@
 
 Cases: the paper's Tab. 1 crossed cylinders at 100 kN and the S1002/UIC60 lateral-shift
 sweep. For the sweep the contact geometry (search, gaps, Hertz load split) is built once
-per case outside the timing; only ``tcontact.methods.solve`` on each loaded patch is
+per case outside the timing; only ``tcontact.normal.methods.solve`` on each loaded patch is
 timed (best of ``--repeat``, after a warm-up call so no JIT or import is timed). Prints
 Markdown tables: per method the median and maximum wall time per case, failures, and the
 median and largest |error| in p_max and area against the grid solution of the same case.
@@ -25,8 +25,8 @@ from tcontact import STEEL, combined_modulus
 from tcontact.cli.compare import TABLE_1_CASES, parse_shifts
 from tcontact.errors import TContactError
 from tcontact.gaps import QuadraticGap
-from tcontact.grid import GridSettings
-from tcontact.methods import NormalProblem, solve
+from tcontact.normal.grid import GridSettings
+from tcontact.normal.methods import NormalProblem, solve
 from tcontact.units import parse_force, parse_length
 
 METHODS = ("hertz", "hertz-table", "kp", "kpec", "strip", "grid")

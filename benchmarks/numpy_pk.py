@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tcontact.influence import love_influence
+from tcontact.halfspace.influence import love_influence
 
 
 def kernel_spectrum(ny: int, nx: int, dx: float, dy: float) -> np.ndarray:

@@ -6,7 +6,7 @@ Every adapter solves the SAME discrete problem, so that timings compare like wit
   builds, ``make_grid(window, *cell_size(window, GridSettings(cells=N)))`` with
   ``window = QuadraticGap(rx, ry).window(Q, e_star, margin)``; arrays are [iy, ix], shape (ny, nx);
 - the Love influence coefficients of uniform pressure on each cell (all four codes use them;
-  ``tests/test_bench_peers.py`` checks each peer's operator against ``tcontact.influence``);
+  ``tests/test_bench_peers.py`` checks each peer's operator against ``tcontact.halfspace.influence``);
 - non-periodic (linear) convolution, load control at Q, contact modulus E* = E/(2(1 − ν²))
   for two steel bodies (E = 2.1e11 Pa, ν = 0.277).
 
@@ -51,7 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, hertz_exact
-from tcontact.grid import cell_size, make_grid
+from tcontact.normal.grid import cell_size, make_grid
 
 LOAD = 100e3  # N, the paper's wheel load
 CASES = {"460/300": (0.46, 0.3), "300/300": (0.3, 0.3)}  # relative radii rx/ry [m], as in bench_grid

@@ -1,6 +1,6 @@
 """Grid work of the non-periodic DC-FFT convolution (Liu, Wang & Liu, Wear 243, 2000).
 
-The transforms themselves are done outside (``tcontact.transforms``, which also zero-pads);
+The transforms themselves are done outside (``tcontact.halfspace.transforms``, which also zero-pads);
 these kernels build the Love kernel in wrap-around order on the padded grid, multiply a
 spectrum by the (real) kernel spectrum, and crop and scale the result.
 

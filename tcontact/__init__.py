@@ -17,9 +17,9 @@ from .errors import (  # noqa: E402
     TContactError,
 )
 from .gaps import QuadraticGap, Window  # noqa: E402
-from .grid import GridSettings, solve_grid  # noqa: E402
-from .hertz import HertzSolution, hertz_exact, hertz_tabulated  # noqa: E402
 from .materials import STEEL, Material, combined_modulus  # noqa: E402
+from .normal.grid import GridSettings, solve_grid  # noqa: E402
+from .normal.hertz import HertzSolution, hertz_exact, hertz_tabulated  # noqa: E402
 from .results import ContactResult, Convergence, PatchSummary, PressureField, result_record  # noqa: E402
 
 __version__ = "0.1.0"

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInputError, require_finite_positive
-from .hertz import hertz_exact
+from .normal.hertz import hertz_exact
 
 
 @dataclass(frozen=True)

@@ -52,7 +52,7 @@ def multiply_spectrum(spectrum, kernel_hat):
 
 
 def love_kernel_wrapped(shape, dx, dy):
-    from tcontact.influence import love_influence
+    from tcontact.halfspace.influence import love_influence
 
     ly, lx = shape
     oy = np.arange(ly)

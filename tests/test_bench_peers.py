@@ -16,7 +16,7 @@ sys.path.insert(0, str(BENCH))
 
 import peers  # noqa: E402
 
-from tcontact.influence import direct_displacement  # noqa: E402
+from tcontact.halfspace.influence import direct_displacement  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ import pytest
 from conftest import DATA
 
 from tcontact import InvalidInputError, Material, combined_modulus, hertz_exact, hertz_tabulated
-from tcontact.hertz import CLASSICAL_TABLE, eccentricity_from_ratio
+from tcontact.normal.hertz import CLASSICAL_TABLE, eccentricity_from_ratio
 
 Q = 100e3
 
@@ -67,7 +67,7 @@ def test_axes_swap_with_curvatures(e_star):
 
 def test_ellipsoidal_pressure_gives_the_hertz_displacement(e_star, taichi_cpu):
     """Independent check: u(Hertz pressure) + h is the constant approach inside the ellipse."""
-    from tcontact.convolution import DCFFTConvolution
+    from tcontact.halfspace.convolution import DCFFTConvolution
 
     A, B = 0.5 / 0.625, 0.5 / 0.3
     sol = hertz_exact(A, B, Q, e_star)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from tcontact.influence import direct_displacement, love_influence
+from tcontact.halfspace.influence import direct_displacement, love_influence
 
 
 def quadrature(x, y, dx, dy):
@@ -50,7 +50,7 @@ def test_symmetry_and_self_value():
 
 @pytest.mark.parametrize("ny, nx, dx, dy", [(9, 9, 1e-4, 1e-4), (8, 12, 1e-4, 2e-4), (13, 6, 3e-4, 1e-4), (1, 5, 1e-4, 1e-4)])
 def test_dcfft_equals_direct_sum(ny, nx, dx, dy, taichi_cpu):
-    from tcontact.convolution import DCFFTConvolution
+    from tcontact.halfspace.convolution import DCFFTConvolution
 
     rng = np.random.default_rng(ny * 100 + nx)
     p = rng.random((ny, nx)) * 1e9

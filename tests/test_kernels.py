@@ -128,7 +128,7 @@ def test_crop_from_padded(taichi_cpu):
 def test_love_kernel_wrapped(ny, nx, dx, dy, taichi_cpu):
     from tcontact.kernels.convolution import love_kernel_wrapped
 
-    from tcontact.transforms import padded_shape
+    from tcontact.halfspace.transforms import padded_shape
 
     shape = padded_shape(ny, nx)
     out = np.empty(shape)

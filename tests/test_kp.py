@@ -10,15 +10,15 @@ import pytest
 from tcontact import InvalidInputError
 from tcontact.errors import NoContactError
 from tcontact.gaps import QuadraticGap, Window
-from tcontact.hertz import hertz_exact
-from tcontact.kik_piotrowski import (
+from tcontact.normal.hertz import hertz_exact
+from tcontact.normal.kik_piotrowski import (
     KPSettings,
     equivalent_penetration,
     estimate_curvatures,
     solve_kp,
     solve_kpec,
 )
-from tcontact.methods import NormalProblem, solve
+from tcontact.normal.methods import NormalProblem, solve
 
 Q = 100e3
 RADII = [(0.3, 0.3), (0.46, 0.3), (0.625, 0.3), (0.3, 1.5)]

@@ -19,7 +19,7 @@ def test_kernels_and_viz_live_in_the_package():
 
 def test_import_does_not_initialise_taichi():
     code = (
-        "import tcontact, tcontact.kernels.projection, tcontact.grid; "
+        "import tcontact, tcontact.kernels.projection, tcontact.normal.grid; "
         "import taichi.lang.impl as impl; from tcontact import backend; "
         "print(backend.current_arch(), impl.get_runtime().prog is None)"
     )

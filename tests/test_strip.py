@@ -12,10 +12,10 @@ from scipy import integrate
 from tcontact import InvalidInputError
 from tcontact.errors import NoContactError
 from tcontact.gaps import QuadraticGap, Window
-from tcontact.hertz import hertz_exact
-from tcontact.methods import NormalProblem, available_methods, solve
+from tcontact.normal.hertz import hertz_exact
+from tcontact.normal.methods import NormalProblem, available_methods, solve
+from tcontact.normal.strip import StripSettings, solve_strip, strip_influence, strip_solution
 from tcontact.results import result_record
-from tcontact.strip import StripSettings, solve_strip, strip_influence, strip_solution
 
 Q = 100e3
 
@@ -184,7 +184,7 @@ def test_converges_with_the_number_of_strips(e_star):
 def test_non_elliptic_against_grid(gap, e_star, taichi_cpu):
     """Documented tolerance against the grid solver (cell 0.1 mm): 2 % in p_max, area and
     semi-axes, 0.5 % in the approach. (Measured: 0.1–0.5 % against a 0.05 mm grid.)"""
-    from tcontact.grid import GridSettings, solve_grid
+    from tcontact.normal.grid import GridSettings, solve_grid
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

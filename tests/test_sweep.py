@@ -15,7 +15,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from tcontact.errors import InvalidInputError
-from tcontact.hertz import hertz_exact
+from tcontact.normal.hertz import hertz_exact
 from tcontact.sweep import Case, GridSpec, StudyStore, parse_values, run_case, run_study, study_from_mapping
 from tcontact.sweep.store import atomic_write_bytes
 from tcontact.sweep.study import load_study

@@ -26,7 +26,7 @@ from tcontact.viz import entities as ent
 from tcontact.viz.recording import rerun_executable
 
 from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, solve_grid, viz
-from tcontact.methods import NormalProblem, solve
+from tcontact.normal.methods import NormalProblem, solve
 
 pytestmark = pytest.mark.viewer
 

@@ -18,7 +18,7 @@ from tcontact.viz.fields import outline_strips, surface_mesh
 
 from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, solve_grid, viz
 from tcontact.errors import InvalidInputError
-from tcontact.methods import NormalProblem, solve
+from tcontact.normal.methods import NormalProblem, solve
 from tcontact.results import ContactResult, PressureField, summarize_field
 
 E_STAR = combined_modulus(STEEL, STEEL)

@@ -7,7 +7,7 @@ import pytest
 from tcontact.viz.report import centre_cuts, save_pressure_plot
 
 from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, solve_grid
-from tcontact.methods import NormalProblem, solve
+from tcontact.normal.methods import NormalProblem, solve
 
 GAP = QuadraticGap(0.46, 0.30)
 E_STAR = combined_modulus(STEEL, STEEL)

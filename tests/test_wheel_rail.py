@@ -11,9 +11,9 @@ from tcontact.geometry.gap import build_gap, solve_wheel_rail, wheel_rail_patche
 from tcontact.geometry.installation import Installation
 from tcontact.geometry.profiles import Polynomial, Section, SectionProfile, circle_profile, s1002, uic60
 from tcontact.geometry.search import contact_search
-from tcontact.grid import GridSettings
-from tcontact.hertz import hertz_exact
-from tcontact.methods import solve
+from tcontact.normal.grid import GridSettings
+from tcontact.normal.hertz import hertz_exact
+from tcontact.normal.methods import solve
 
 MM = 1e-3
 COARSE = GridSettings(default_cells_per_semi_axis=14, tolerance=1e-7)

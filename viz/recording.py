@@ -178,7 +178,7 @@ def rerun_executable() -> str:
 
 
 def problem_inputs(problem) -> dict[str, object]:
-    """Summary inputs of a :class:`~tcontact.methods.NormalProblem`, railway units in the labels."""
+    """Summary inputs of a :class:`~tcontact.normal.methods.NormalProblem`, railway units in the labels."""
     inputs: dict[str, object] = {"gap": type(problem.gap).__name__}
     for attr, label in (("rx", "r_x [mm]"), ("ry", "r_y [mm]")):
         value = getattr(problem.gap, attr, None)

@@ -25,8 +25,8 @@ from pathlib import Path
 
 from ..errors import InvalidInputError, NoContactError, NotConvergedError, TContactError
 from ..gaps import QuadraticGap
-from ..grid import GridSettings
-from ..methods import NormalProblem, solve
+from ..normal.grid import GridSettings
+from ..normal.methods import NormalProblem, solve
 from ..results import result_record
 from .common import add_material_arguments, contact_modulus, format_table, print_json, si
 

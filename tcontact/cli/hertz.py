@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..hertz import curvatures_from_radii, hertz_result
+from ..normal.hertz import curvatures_from_radii, hertz_result
 from ..results import RESULT_COLUMNS, result_record
 from .common import add_material_arguments, contact_modulus, format_table, print_json, si
 

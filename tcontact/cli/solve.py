@@ -11,8 +11,8 @@ import warnings
 
 from ..errors import InvalidInputError, NotConvergedError
 from ..gaps import QuadraticGap
-from ..grid import GridSettings
-from ..methods import NormalProblem, available_methods, solve
+from ..normal.grid import GridSettings
+from ..normal.methods import NormalProblem, available_methods, solve
 from ..results import RESULT_COLUMNS, result_record
 from ..viz.recording import SolveRecorder, add_recording_arguments, problem_inputs, recording_from_args
 from .common import add_material_arguments, contact_modulus, format_table, print_json, si

@@ -37,8 +37,8 @@ from scipy.optimize import brentq
 
 from ..errors import InvalidInputError, NoContactError, require_finite_positive
 from ..gaps import Window
-from ..hertz import hertz_exact
-from ..methods import NormalProblem
+from ..normal.hertz import hertz_exact
+from ..normal.methods import NormalProblem
 from ..results import ContactResult
 from .installation import Installation
 from .profiles import MM, Profile
@@ -506,9 +506,9 @@ def solve_wheel_rail(
         load: wheel load Q [N] (its vertical component unless load_component="normal").
         e_star: contact modulus E* [Pa].
         method: "grid" (approach-controlled grid solves per patch), "hertz"/"hertz-table"
-            (each patch's curvatures), or any method of :mod:`tcontact.methods` (a single
+            (each patch's curvatures), or any method of :mod:`tcontact.normal.methods` (a single
             patch is solved load-controlled; several patches get the Hertz split).
-        settings: :class:`tcontact.grid.GridSettings` for the grid method.
+        settings: :class:`tcontact.normal.grid.GridSettings` for the grid method.
         tolerance: relative force error of the load split [-].
         max_iterations: root-search iterations for the split.
 
@@ -517,7 +517,7 @@ def solve_wheel_rail(
         InvalidInputError: a patch runs off the profiles, interpenetration, bad values.
         NotConvergedError: the load split did not converge.
     """
-    from ..methods import solve
+    from ..normal.methods import solve
 
     installation = installation or Installation()
     load = require_finite_positive("wheel load", load, "N")
@@ -582,7 +582,7 @@ def _grid_split(search, patches, weights, load, e_star, approach0, grid_options,
                 load_component) -> WheelRailResult:
     """1-D root search on the common vertical approach with approach-controlled grid solves."""
     from ..errors import NotConvergedError
-    from ..grid import GridSettings, solve_grid
+    from ..normal.grid import GridSettings, solve_grid
 
     settings = grid_options.pop("settings", None) or GridSettings()
     # A fixed window per patch (sized for 1.5× the Hertz approach) keeps N_i(δ) smooth.

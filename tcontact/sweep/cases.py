@@ -71,8 +71,8 @@ class GridSpec:
         self.settings()
 
     def settings(self):
-        """The :class:`tcontact.grid.GridSettings` of this spec."""
-        from ..grid import GridSettings
+        """The :class:`tcontact.normal.grid.GridSettings` of this spec."""
+        from ..normal.grid import GridSettings
 
         return GridSettings(
             cell=self.cell,
@@ -91,7 +91,7 @@ class Case:
     ``rail``, ``shift``).
 
     Attributes:
-        method: method name (see :func:`tcontact.methods.available_methods`).
+        method: method name (see :func:`tcontact.normal.methods.available_methods`).
         load: normal (wheel) load Q [N].
         rx, ry: relative radii of the quadratic gap h = x²/(2 rx) + y²/(2 ry) [m].
         wheel, rail: profile names (e.g. "S1002", "UIC60") or file paths.
@@ -240,7 +240,7 @@ def _field_arrays(result: ContactResult, patch: int) -> dict:
 
 def _solve_quadratic(case: Case) -> list[tuple[ContactResult, dict]]:
     from ..gaps import QuadraticGap
-    from ..methods import NormalProblem, solve
+    from ..normal.methods import NormalProblem, solve
 
     gap = QuadraticGap(case.rx, case.ry)
     problem = NormalProblem(
@@ -333,7 +333,7 @@ def prepare_worker() -> None:
 
     backend.ensure_initialized()
     try:
-        from ..grid import _warm_up
+        from ..normal.grid import _warm_up
     except ImportError:  # pragma: no cover - the grid module renamed its warm-up
         return
     _warm_up()

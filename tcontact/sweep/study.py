@@ -230,7 +230,7 @@ def _expand_range(text: str, parse, what: str) -> list[float]:
 
 
 def _parse_method(text) -> str:
-    from ..methods import available_methods
+    from ..normal.methods import available_methods
 
     name = str(text).strip()
     known = available_methods()

@@ -30,7 +30,7 @@ p = p0·√(1 − x²/a² − y²/b²): the Hertz solution, so KPEC is exact for
 (up to the strip quadrature); with ε_x = ε_y = ε it is KP. For the sphere ε_x = ε_y = ½.
 
 The pressure is integrated over N strips across y (midpoint rule in y, exact semi-ellipses
-in x) with the strip influence integrals of :mod:`tcontact.strip`. SI throughout.
+in x) with the strip influence integrals of :mod:`tcontact.normal.strip`. SI throughout.
 """
 
 from __future__ import annotations
@@ -42,10 +42,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from .errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
+from ..errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
+from ..results import ContactResult, Convergence
 from .hertz import hertz_exact
 from .methods import NormalProblem, register, required_load
-from .results import ContactResult, Convergence
 from .strip import StripSet, _allocate, _eval_gap, gap_window, line_minima, strip_influence, with_strips
 
 #: The classical penetration reduction factor of Kik & Piotrowski.

@@ -13,7 +13,7 @@ from collections import OrderedDict
 import numpy as np
 import scipy.fft
 
-from . import backend
+from .. import backend
 from .transforms import RealTransform, ScipyPrunedFFT, padded_shape
 
 _KERNEL_CACHE: OrderedDict[tuple, np.ndarray] = OrderedDict()
@@ -25,7 +25,7 @@ def kernel_spectrum(ny: int, nx: int, dx: float, dy: float, transform: RealTrans
 
     Shape (Ly, Lx//2 + 1), for unit pressure and unit E*. Cached for the last few grids.
     """
-    from .kernels.convolution import love_kernel_wrapped
+    from ..kernels.convolution import love_kernel_wrapped
 
     shape = padded_shape(ny, nx)
     key = (ny, nx, float(dx), float(dy), shape)
@@ -48,7 +48,7 @@ class DCFFTConvolution:
     """u = K * p / E* on an ny × nx grid of dx × dy cells.
 
     Fields are float64 arrays of shape (ny, nx), p in Pa, u in m. The zero padding to
-    (Ly, Lx) happens inside the transform (:mod:`tcontact.transforms`).
+    (Ly, Lx) happens inside the transform (:mod:`tcontact.halfspace.transforms`).
     """
 
     def __init__(
@@ -63,7 +63,7 @@ class DCFFTConvolution:
 
     def apply(self, pressure: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """u [m], shape (ny, nx), for pressure [Pa] of shape (ny, nx); written into ``out``."""
-        from .kernels.convolution import crop_from_padded, multiply_spectrum
+        from ..kernels.convolution import crop_from_padded, multiply_spectrum
 
         if pressure.shape != (self.ny, self.nx):
             raise ValueError(f"pressure has shape {pressure.shape}, the grid ({self.ny}, {self.nx})")
@@ -81,7 +81,7 @@ class DCFFTConvolution:
         2014, uses the same idea in CONTACT's NormCG). Spectral values below 1e-6 of the largest
         are clipped there, so the operator stays symmetric positive definite.
         """
-        from .kernels.convolution import crop_from_padded, multiply_spectrum
+        from ..kernels.convolution import crop_from_padded, multiply_spectrum
 
         if self._inverse_hat is None:
             k = self.kernel_hat

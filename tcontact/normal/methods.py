@@ -11,8 +11,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from .errors import InvalidInputError
-from .results import ContactResult
+from ..errors import InvalidInputError
+from ..results import ContactResult
 
 
 @dataclass(frozen=True)
@@ -103,7 +103,7 @@ def _grid(problem: NormalProblem, **options) -> ContactResult:
     return solve_grid(problem.gap, problem.e_star, load=problem.load, approach=problem.approach, **options)
 
 
-_BUILTIN_MODULES = ("tcontact.strip", "tcontact.kik_piotrowski")
+_BUILTIN_MODULES = ("tcontact.normal.strip", "tcontact.normal.kik_piotrowski")
 
 
 def _load_builtin_methods() -> None:

@@ -1,7 +1,7 @@
 """The grid solver: exact half-space normal contact on a regular surface grid.
 
-Boussinesq/Love influence coefficients (``tcontact.influence``), non-periodic DC-FFT
-convolution (``tcontact.convolution``) and the Polonsky–Keer constrained conjugate gradient
+Boussinesq/Love influence coefficients (``tcontact.halfspace.influence``), non-periodic DC-FFT
+convolution (``tcontact.halfspace.convolution``) and the Polonsky–Keer constrained conjugate gradient
 (Wear 231, 1999) with pressure projection, re-entry of overlapping points and load rescaling.
 All element-wise and reduction work between the transforms runs in Taichi kernels
 (``tcontact.kernels.projection``).
@@ -20,17 +20,17 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from . import backend
-from .convolution import DCFFTConvolution
-from .errors import (
+from .. import backend
+from ..errors import (
     DomainTooSmallError,
     GridResolutionWarning,
     InvalidInputError,
     NotConvergedError,
     require_finite_positive,
 )
-from .gaps import Window
-from .results import ContactResult, Convergence, PressureField, summarize_field
+from ..gaps import Window
+from ..halfspace.convolution import DCFFTConvolution
+from ..results import ContactResult, Convergence, PressureField, summarize_field
 
 #: Progress callback: (iteration, relative change, contact cells, relative force error).
 IterationCallback = Callable[[int, float, int, float], None]
@@ -185,7 +185,7 @@ def _polonsky_keer(
     to the contact set and, under load control, removal of the mean, which keeps the load
     constraint exact) instead of g; β = (z·g)/(z_old·g_old), τ = (g·t)/(t·Kt).
     """
-    from .kernels import projection as kp
+    from ..kernels import projection as kp
 
     shape = h.shape
     n = h.size
@@ -299,7 +299,7 @@ def _warm_up() -> None:
     """Compile (or load from the offline cache) every kernel once, so wall times exclude JIT."""
     from scipy.interpolate import RegularGridInterpolator  # noqa: F401 (import cost, once)
 
-    from .kernels import projection as kp
+    from ..kernels import projection as kp
 
     arch = backend.ensure_initialized()
     if arch in _WARMED:

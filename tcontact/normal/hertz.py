@@ -22,8 +22,8 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from .errors import InvalidInputError, require_finite_positive
-from .results import ContactResult, PatchSummary, PressureField
+from ..errors import InvalidInputError, require_finite_positive
+from ..results import ContactResult, PatchSummary, PressureField
 
 #: Classical table of the Hertz coefficients (m ≡ α, n ≡ β) against δ in degrees, as printed
 #: in Timoshenko & Goodier, *Theory of Elasticity* (2nd ed., 1951, §140) after Hertz. It agrees

@@ -32,7 +32,7 @@ The ends of every patch in y are found, not imposed by the strip grid: after eac
 solve the line load q_k = p_k·c_k of the three outermost strips is extrapolated
 quadratically to zero (exact for an ellipse, where q ∝ 1 − y²/b²) and the strips are laid
 anew over the new extent, until the ends stop moving. The start comes from the
-Kik–Piotrowski estimate (:mod:`tcontact.kik_piotrowski`), which also finds the patches.
+Kik–Piotrowski estimate (:mod:`tcontact.normal.kik_piotrowski`), which also finds the patches.
 
 Limits: one pressure interval in x per strip (a patch must be convex in x, line by line);
 patches separated only in x are not resolved. All SI: m, N, Pa.
@@ -46,9 +46,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
+from ..errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
+from ..results import ContactResult, Convergence, PatchSummary, PressureField
 from .methods import NormalProblem, register, required_load
-from .results import ContactResult, Convergence, PatchSummary, PressureField
 
 # --------------------------------------------------------------------------------------
 # Quadrature in θ and the influence integrals
