@@ -14,6 +14,7 @@ from ..gaps import QuadraticGap
 from ..normal.grid import GridSettings
 from ..normal.methods import NormalProblem, available_methods, solve
 from ..results import RESULT_COLUMNS, result_record
+from ..tangential.records import material_settings, parse_tangential_request, tangential_rows
 from ..viz.recording import SolveRecorder, add_recording_arguments, problem_inputs, recording_from_args
 from .common import add_material_arguments, contact_modulus, format_table, print_json, si
 from .geometry import add_wheel_rail_solve_arguments, run_wheel_rail_solve
@@ -44,6 +45,10 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--strips", type=int, help="number of strips of the strip, kp and kpec methods (default 31, 61, 61)"
     )
+    p.add_argument("--creepage", help="tangential problem: creepages ξ,η (dimensionless), e.g. 1e-3,0")
+    p.add_argument("--spin", help="spin creepage φ in 1/mm (suffix /mm or /m), e.g. 1e-5/mm")
+    p.add_argument("--friction", help="Coulomb friction coefficient μ of the tangential problem, e.g. 0.3")
+    p.add_argument("--tangential", help="tangential method: exact (default), fastsim or both")
     p.add_argument("--json", action="store_true", help="print one JSON object per method")
     add_recording_arguments(p)
     add_wheel_rail_solve_arguments(p)
@@ -91,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
     rows = []
     status = 0
     methods = methods_from(args)
+    tangential = parse_tangential_request(args.creepage, args.spin, args.friction, args.tangential)
+    t_settings = material_settings(si(args.young, "stress"), float(args.poisson))
     with recording_from_args(args) as rec:
         recorder = SolveRecorder.from_args(rec, args)
         for method in methods:
@@ -102,7 +109,9 @@ def run(args: argparse.Namespace) -> int:
                         raise
                     result, status = exc.result, 4
                     warnings.warn(str(exc), RuntimeWarning, stacklevel=1)
-            rows.append(result_record(result))
+            t_rows, t_status = tangential_rows(result, result_record(result), tangential, t_settings)
+            rows.extend(t_rows)
+            status = max(status, t_status)
             recorder.add(result, gap=gap)
         recorder.finish(problem_inputs(problem))
         # Print before leaving the block: --serve keeps serving there.
