@@ -84,9 +84,17 @@ def _inner_solve(op, state: dict, u0: tuple[np.ndarray, np.ndarray], step: float
         t = 1.0 if partial[:, 2].sum() > 0.0 else t_next
 
 
-def solve_exact(patch: PatchGrid, creepage: Creepage, friction: float, settings: TangentialSettings) -> TangentialResult:
-    """Steady rolling by Kalker's exact theory on ``patch`` (see the module docstring)."""
-    from ..kernels import tangential as kern
+def solve_exact(
+    patch: PatchGrid, creepage: Creepage, friction: float, settings: TangentialSettings, kernels=None
+) -> TangentialResult:
+    """Steady rolling by Kalker's exact theory on ``patch`` (see the module docstring).
+
+    ``kernels``: a module-like object with the grid steps of :mod:`tcontact.kernels.tangential`
+    (default); the benchmark passes a plain numpy implementation of the same steps.
+    """
+    if kernels is None:
+        from ..kernels import tangential as kernels
+    kern = kernels
 
     start = time.perf_counter()
     ensure_initialized()
@@ -101,7 +109,8 @@ def solve_exact(patch: PatchGrid, creepage: Creepage, friction: float, settings:
     kern.rigid_slip(patch.x, patch.y, creepage.xi, creepage.eta, creepage.phi, state["wx"], state["wy"])
     change, converged, steps = 0.0, False, 0
     mixer = AndersonMixer(settings.anderson_memory)
-    for steps in range(1, settings.max_steps + 1):
+    for number in range(1, settings.max_steps + 1):
+        steps = number
         ux, uy = op.apply(state["qx"], state["qy"])
         kern.shift_target(ux, uy, state["wx"], state["wy"], dx, state["bound"], state["bx"], state["by"])
         before = np.concatenate((state["qx"].ravel(), state["qy"].ravel()))
