@@ -62,7 +62,7 @@ class TangentialSettings:
 
     shear_modulus: float = STEEL_SHEAR_MODULUS
     poisson_ratio: float = STEEL.poisson_ratio
-    tolerance: float = 1e-7
+    tolerance: float = 1e-6
     max_steps: int = 5000
     inner_iterations: int = 2
     anderson_memory: int = 8
