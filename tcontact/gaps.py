@@ -1,15 +1,27 @@
 """Undeformed gaps h(x, y) between two bodies, the input of every solver.
 
-A gap is any object with ``__call__(x, y) -> h`` (x, y, h in m, broadcasting numpy arrays;
-h >= 0 with its minimum 0 at the initial contact point) and ``window(load, e_star, margin)``
-giving a rectangle that holds the loaded patch. Geometry (profiles, wheel/rail) builds gaps;
-the solvers know nothing else about the bodies.
+What a gap provides is stated by three protocols (:class:`typing.Protocol`, checked by
+structure, not by inheritance):
+
+* :class:`Gap`: ``__call__(x, y) -> h`` (x, y, h in m, broadcasting numpy arrays; h >= 0 with
+  its minimum 0 at the initial contact point) and ``window(load, e_star, margin)``, a
+  rectangle that holds the patch loaded by ``load``. Every solver needs these two.
+* :class:`ApproachGap`: also ``load_for_approach(approach, e_star)``, the load [N] that gives
+  an approach [m], used by the grid solver to size its domain under approach control.
+* :class:`CurvedGap`: also ``curvatures``, the relative curvatures (A, B) [1/m] at the initial
+  contact point, where they are known; Hertz needs them, KPEC and the strip method's start
+  use them.
+
+Geometry (profiles, wheel/rail: :class:`tcontact.geometry.gap.WheelRailGap`) builds gaps that
+provide all three, as does :class:`QuadraticGap`; the solvers know nothing else about the
+bodies.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -48,6 +60,44 @@ class Window:
         cx, cy = 0.5 * (self.x_min + self.x_max), 0.5 * (self.y_min + self.y_max)
         hx, hy = 0.5 * factor * self.width, 0.5 * factor * self.height
         return Window(cx - hx, cx + hx, cy - hy, cy + hy)
+
+
+@runtime_checkable
+class Gap(Protocol):
+    """An undeformed gap: what every solver needs."""
+
+    def __call__(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """h(x, y) [m] at points x, y [m] (broadcasting), >= 0."""
+        ...
+
+    def window(self, load: float, e_star: float, margin: float = 1.25) -> Window:
+        """A rectangle [m] holding the patch under ``load`` [N] for modulus ``e_star`` [Pa],
+        enlarged by ``margin`` [-] over the gap's own estimate."""
+        ...
+
+
+@runtime_checkable
+class ApproachGap(Gap, Protocol):
+    """A gap that can size a domain for approach control."""
+
+    def load_for_approach(self, approach: float, e_star: float) -> float:
+        """An estimate of the load [N] that gives the rigid approach ``approach`` [m]."""
+        ...
+
+
+@runtime_checkable
+class CurvedGap(Gap, Protocol):
+    """A gap whose relative curvatures at the initial contact point are known."""
+
+    @property
+    def curvatures(self) -> tuple[float, float]:
+        """Relative curvatures (A, B) [1/m]: h ≈ A x² + B y² near the initial contact point."""
+        ...
+
+
+def gap_curvatures(gap: Gap) -> tuple[float, float] | None:
+    """The gap's relative curvatures (A, B) [1/m] where it states them (:class:`CurvedGap`), else None."""
+    return gap.curvatures if isinstance(gap, CurvedGap) else None
 
 
 @dataclass(frozen=True)

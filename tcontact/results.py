@@ -16,13 +16,27 @@ import numpy as np
 class PatchSummary:
     """Integral description of one contact patch.
 
+    The semi-axes have one meaning for every method: half the extent, along x and along y,
+    of the bounding box of the contact region as the method represents it. For an ellipse
+    that is its semi-axis (Hertz: exactly). The representations differ, and so does what the
+    extent resolves:
+
+    * grid: the contact cells as whole cells (the extent is a whole number of cells, so it
+      differs from the true one by up to a cell);
+    * strip, kp, kpec: the strips' semi-ellipses, x_k ± c_k along x and the strip edges
+      y_k ± w_k along y (the patch ends found by the method);
+    * hertz, hertz-table: the ellipse.
+
+    With several patches the box holds all of them. The box's centre is not the centroid in
+    general (a non-symmetric patch).
+
     Attributes:
         normal_force: total normal force Q [N].
         approach: rigid-body approach δ of the two bodies [m] (None where the method has none).
         p_max: maximum pressure [Pa].
         area: contact area [m²].
-        semi_axis_x: half the extent of the patch along x [m] (the Hertz semi-axis for an ellipse).
-        semi_axis_y: half the extent of the patch along y [m].
+        semi_axis_x: half the extent of the contact region along x [m] (see above).
+        semi_axis_y: half the extent of the contact region along y [m].
         centroid: load centroid (x0, y0) = ∫(x, y) p dA / Q [m] (the paper's eqs. 11–12).
     """
 
@@ -67,19 +81,46 @@ class PressureField:
         return self.pressure.shape
 
 
+#: The stopping measures of the iterative methods, the values of :attr:`Convergence.measure`.
+#: Grid (Polonsky–Keer): the relative change of the pressure in the last iteration.
+MEASURE_PRESSURE_CHANGE = "pressure change"
+#: Strip method (Newton): the Euclidean norm of the collocation residuals, each scaled
+#: (gap residuals over the displacement scale Q/(L·E*), L the widest patch; the load residual
+#: over Q), of the last Newton solve.
+MEASURE_COLLOCATION = "collocation residual"
+#: KP / KPEC (search of the approach δ): the relative load error |Q(δ)/Q − 1|.
+MEASURE_LOAD_ERROR = "load error"
+
+
 @dataclass(frozen=True)
 class Convergence:
     """Record of an iterative solve.
 
+    ``residual`` has one meaning for every method: the final value of the quantity that the
+    method's stopping test compares with ``tolerance`` (dimensionless). That quantity differs
+    by method, because the methods iterate on different unknowns; ``measure`` names it:
+
+    * ``"pressure change"`` (grid): Σ|p_k − p_(k−1)| / Σ p_k over the cells;
+    * ``"collocation residual"`` (strip): the scaled residual norm of the Newton equations;
+    * ``"load error"`` (kp, kpec): |Q(δ)/Q − 1| of the approach search.
+
+    Residuals of different measures are not comparable with each other; closed forms
+    (Hertz) have no convergence record at all.
+
     Attributes:
-        iterations: iterations taken.
-        residual: final relative change of the pressure, Σ|p_k − p_(k−1)| / Σ p_k [-].
-        residual_history: that change after each iteration, shape (iterations,).
-        active_history: number of cells in contact after each iteration, shape (iterations,).
-        force_error_history: relative force error before rescaling, shape (iterations,).
-        converged: whether the stopping tolerance was met.
-        tolerance: the stopping tolerance [-].
+        iterations: iterations taken (strip: Newton iterations summed over all layouts).
+        residual: final value of the stopping measure [-] (see above).
+        residual_history: that measure after each iteration, shape (iterations,).
+        converged: whether the stopping tolerance was met (strip: and the patch ends settled).
+        tolerance: the stopping tolerance [-], in the units of ``measure``.
         wall_time: solver wall time without JIT compilation of kernels already cached [s].
+        active_history: number of cells in contact after each iteration, shape (iterations,)
+            (grid only; empty otherwise).
+        force_error_history: relative force error before rescaling, shape (iterations,)
+            (grid only; empty otherwise).
+        measure: the name of the stopping measure, one of :data:`MEASURE_PRESSURE_CHANGE`
+            (the default, the grid solver's), :data:`MEASURE_COLLOCATION`,
+            :data:`MEASURE_LOAD_ERROR`.
     """
 
     iterations: int
@@ -90,6 +131,7 @@ class Convergence:
     wall_time: float
     active_history: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     force_error_history: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    measure: str = MEASURE_PRESSURE_CHANGE
 
 
 @dataclass(frozen=True)
@@ -173,6 +215,7 @@ def result_record(result: ContactResult) -> dict:
         "centroid_mm": [s.centroid[0] * 1e3, s.centroid[1] * 1e3],
         "iterations": None if conv is None else conv.iterations,
         "residual": None if conv is None else conv.residual,
+        "residual_measure": None if conv is None else conv.measure,
         "converged": None if conv is None else conv.converged,
         "cells": None if field_ is None or conv is None else [field_.shape[1], field_.shape[0]],
         "cell_mm": None

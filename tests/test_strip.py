@@ -14,7 +14,8 @@ from tcontact.errors import NoContactError
 from tcontact.gaps import QuadraticGap, Window
 from tcontact.normal.hertz import hertz_exact
 from tcontact.normal.methods import NormalProblem, available_methods, solve
-from tcontact.normal.strip import StripSettings, solve_strip, strip_influence, strip_solution
+from tcontact.normal.strip import StripSettings, solve_strip, strip_solution
+from tcontact.normal.strips import strip_influence
 from tcontact.results import result_record
 
 Q = 100e3

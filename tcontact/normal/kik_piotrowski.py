@@ -30,7 +30,8 @@ p = p0·√(1 − x²/a² − y²/b²): the Hertz solution, so KPEC is exact for
 (up to the strip quadrature); with ε_x = ε_y = ε it is KP. For the sphere ε_x = ε_y = ½.
 
 The pressure is integrated over N strips across y (midpoint rule in y, exact semi-ellipses
-in x) with the strip influence integrals of :mod:`tcontact.normal.strip`. SI throughout.
+in x) with the strip influence integrals and strip layout of :mod:`tcontact.normal.strips`,
+the primitives shared with the strip method. SI throughout.
 """
 
 from __future__ import annotations
@@ -43,10 +44,10 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
-from ..results import ContactResult, Convergence
+from ..gaps import Gap, Window, gap_curvatures
+from ..results import MEASURE_LOAD_ERROR, ContactResult, Convergence
 from .hertz import hertz_exact
-from .methods import NormalProblem, register, required_load
-from .strip import StripSet, _allocate, _eval_gap, gap_window, line_minima, strip_influence, with_strips
+from .strips import StripSet, eval_gap, gap_window, lay_strips, line_minima, strip_influence
 
 #: The classical penetration reduction factor of Kik & Piotrowski.
 KP_EPSILON = 0.55
@@ -102,7 +103,7 @@ def equivalent_penetration(A: float, B: float, e_star: float) -> Penetration:
     return Penetration(A * sol.semi_axis_x**2 / sol.approach, B * sol.semi_axis_y**2 / sol.approach)
 
 
-def estimate_curvatures(gap, window) -> tuple[float, float]:
+def estimate_curvatures(gap: Gap, window: Window) -> tuple[float, float]:
     """Relative curvatures (A, B) [1/m] at the gap minimum by central differences.
 
     A = ½ ∂²h/∂x² on the line of the minimum, B = ½ d²h_min/dy² of the line minima.
@@ -119,7 +120,7 @@ def estimate_curvatures(gap, window) -> tuple[float, float]:
     y0 = float(res.x)
     x0, h0 = line_minima(gap, np.array([y0]), window.x_min, window.x_max)
     dx, dy = 0.01 * window.width, 0.01 * window.height
-    hx = _eval_gap(gap, np.array([x0[0] - dx, x0[0] + dx]), np.array([y0, y0]))
+    hx = eval_gap(gap, np.array([x0[0] - dx, x0[0] + dx]), np.array([y0, y0]))
     A = 0.5 * (hx[0] - 2 * h0[0] + hx[1]) / dx**2
     hy = line_minima(gap, np.array([y0 - dy, y0 + dy]), window.x_min, window.x_max)[1]
     B = 0.5 * (hy[0] - 2 * h0[0] + hy[1]) / dy**2
@@ -146,17 +147,17 @@ class _Lines:
     x_window: tuple[float, float]
 
 
-def _sample_lines(gap, window, n: int) -> _Lines:
+def _sample_lines(gap: Gap, window: Window, n: int) -> _Lines:
     y = np.linspace(window.y_min, window.y_max, n)
     x_c, h = line_minima(gap, y, window.x_min, window.x_max)
     return _Lines(y, x_c, h, (window.x_min, window.x_max))
 
 
-def _h_line(gap, y: float, lines: _Lines) -> float:
+def _h_line(gap: Gap, y: float, lines: _Lines) -> float:
     return float(line_minima(gap, np.array([y]), *lines.x_window)[1][0])
 
 
-def _intervals(gap, lines: _Lines, level: float) -> list[tuple[float, float]]:
+def _intervals(gap: Gap, lines: _Lines, level: float) -> list[tuple[float, float]]:
     """Intervals of y where h_min(y) < level, ends refined by Brent's method."""
     inside = lines.h_min < level
     if not inside.any():
@@ -180,19 +181,19 @@ class _WindowTooSmall(Exception):
 
 
 def _roots_x(
-    gap, y: np.ndarray, x_c: np.ndarray, h_min: np.ndarray, depth: np.ndarray, x_window: tuple[float, float]
+    gap: Gap, y: np.ndarray, x_c: np.ndarray, h_min: np.ndarray, depth: np.ndarray, x_window: tuple[float, float]
 ) -> tuple[np.ndarray, np.ndarray]:
     """Left and right roots of h(x, y) − h_min(y) = depth on every line, by bisection."""
     out = []
     for limit in (x_window[0], x_window[1]):
         a = x_c.copy()
         b = np.full_like(x_c, limit)
-        fb = _eval_gap(gap, b, y) - h_min - depth
+        fb = eval_gap(gap, b, y) - h_min - depth
         if (fb < 0).any():
             raise _WindowTooSmall()
         for _ in range(44):  # the window over 2^44: well below 1e-9 of any patch
             m = 0.5 * (a + b)
-            fm = _eval_gap(gap, m, y) - h_min - depth
+            fm = eval_gap(gap, m, y) - h_min - depth
             neg = fm < 0
             a = np.where(neg, m, a)
             b = np.where(neg, b, m)
@@ -214,19 +215,13 @@ class _Distribution:
         return float(self.strips.line_force.sum())
 
 
-def _distribution(gap, e_star: float, approach: float, pen: Penetration, lines: _Lines, total: int) -> _Distribution:
+def _distribution(gap: Gap, e_star: float, approach: float, pen: Penetration, lines: _Lines, total: int) -> _Distribution:
     level = pen.eps_y * approach
     groups = _intervals(gap, lines, level)
     if not groups:
         raise NoContactError(f"no interpenetration at approach δ = {approach * 1e3:.4g} mm")
-    ys, ws, gs = [], [], []
-    for g, ((lo, hi), n) in enumerate(zip(groups, _allocate(groups, total))):
-        w = (hi - lo) / (2 * n)
-        ys.append(lo + (2 * np.arange(n) + 1) * w)
-        ws.append(np.full(n, w))
-        gs.append(np.full(n, g))
-    y, w, group = np.concatenate(ys), np.concatenate(ws), np.concatenate(gs)
-    x_c, h_min = line_minima(gap, y, *lines.x_window)
+    lay = lay_strips(gap, groups, total, lines.x_window)
+    y, w, group, x_c, h_min = lay.y, lay.w, lay.group, lay.x_c, lay.h_min
     residual = np.clip(1.0 - h_min / level, 0.0, None)
     depth = pen.eps_x * approach * residual  # longitudinal penetration ε(y)·δ on each line
     x_l, x_r = _roots_x(gap, y, x_c, h_min, depth, lines.x_window)
@@ -256,7 +251,7 @@ def _distribution(gap, e_star: float, approach: float, pen: Penetration, lines: 
     return _Distribution(strips, p0, firsts, shape)
 
 
-def _initial_approach(gap, e_star: float, load: float, curvatures, lines: _Lines, window) -> float:
+def _initial_approach(gap: Gap, e_star: float, load: float, curvatures, lines: _Lines, window) -> float:
     if curvatures is not None:
         return float(hertz_exact(*curvatures, load, e_star).approach)
     # Without curvatures: the gap at the edge of the gap's own (margin 1) patch estimate.
@@ -278,7 +273,7 @@ class _KPSolution:
 
 
 def _solve_kp(
-    gap, e_star: float, load: float, pen: Penetration, settings: KPSettings, curvatures, window=None
+    gap: Gap, e_star: float, load: float, pen: Penetration, settings: KPSettings, curvatures, window=None
 ) -> _KPSolution:
     e_star = require_finite_positive("contact modulus E*", e_star, "Pa")
     load = require_finite_positive("normal load Q", load, "N")
@@ -298,7 +293,7 @@ def _solve_kp(
     raise InvalidInputError("the interpenetration region reaches the edge of the search window even after enlarging it")
 
 
-def _search_approach(gap, e_star, load, pen, settings, curvatures, lines, window) -> _KPSolution:
+def _search_approach(gap: Gap, e_star, load, pen, settings, curvatures, lines, window) -> _KPSolution:
     d = _initial_approach(gap, e_star, load, curvatures, lines, window)
     history = []
     # Q(δ) ~ δ^(3/2) (Hertz): iterate δ ← δ·(Q/Q(δ))^(2/3), then secant in log–log.
@@ -337,6 +332,7 @@ def _result(method: str, sol: _KPSolution, settings: KPSettings, sample, start: 
         converged=sol.converged,
         tolerance=settings.tolerance,
         wall_time=time.perf_counter() - start,
+        measure=MEASURE_LOAD_ERROR,
     )
     result = ContactResult(
         method=method,
@@ -356,7 +352,7 @@ def _result(method: str, sol: _KPSolution, settings: KPSettings, sample, start: 
 
 
 def solve_kp(
-    gap,
+    gap: Gap,
     e_star: float,
     load: float,
     *,
@@ -385,7 +381,7 @@ def solve_kp(
 
 
 def solve_kpec(
-    gap,
+    gap: Gap,
     e_star: float,
     load: float,
     *,
@@ -406,7 +402,7 @@ def solve_kpec(
     load = require_finite_positive("normal load Q", load, "N")
     window = gap_window(gap, load, e_star, settings.margin)
     if curvatures is None:
-        curvatures = getattr(gap, "curvatures", None) or estimate_curvatures(gap, window)
+        curvatures = gap_curvatures(gap) or estimate_curvatures(gap, window)
     pen = equivalent_penetration(*curvatures, e_star)
     sol = _solve_kp(gap, e_star, load, pen, settings, curvatures, window)
     return _result("kpec", sol, settings, sample, start)
@@ -420,7 +416,12 @@ class KPStart:
     approach: float
     solution: _KPSolution
 
-    def line_values(self, y, x_c, h_min, gap, x_window) -> tuple[np.ndarray, np.ndarray]:
+    @property
+    def x_window(self) -> tuple[float, float]:
+        """The x range [m] the line minima were searched in (KP may have enlarged the window)."""
+        return self.solution.lines.x_window
+
+    def line_values(self, y, x_c, h_min, gap: Gap, x_window) -> tuple[np.ndarray, np.ndarray]:
         """KP amplitude p and half-length c on strip lines y (shape (M,)), floored > 0."""
         pen, d = self.solution.penetration, self.approach
         level = pen.eps_y * d
@@ -432,11 +433,11 @@ class KPStart:
         return p0[groups] * np.sqrt(residual), 0.5 * (x_r - x_l)
 
 
-def kp_initial(gap, e_star: float, load: float, window, *, curvatures=None, strips: int = 41) -> KPStart:
+def kp_initial(gap: Gap, e_star: float, load: float, window: Window, *, curvatures=None, strips: int = 41) -> KPStart:
     """KPEC (with curvatures) or KP (without) as the strip method's start: patches, δ, p, c."""
     settings = KPSettings(strips=strips, tolerance=1e-6)
     if curvatures is None:
-        curvatures = getattr(gap, "curvatures", None)
+        curvatures = gap_curvatures(gap)
     if curvatures is not None:
         pen = equivalent_penetration(*curvatures, e_star)
     else:
@@ -445,34 +446,6 @@ def kp_initial(gap, e_star: float, load: float, window, *, curvatures=None, stri
     level = pen.eps_y * sol.approach
     groups = _intervals(gap, sol.lines, level)
     return KPStart(groups, sol.approach, sol)
-
-
-@register("kp")
-def _kp_method(
-    problem: NormalProblem, strips: int | None = None, settings: KPSettings | None = None, sample=None
-) -> ContactResult:
-    return solve_kp(
-        problem.gap,
-        problem.e_star,
-        required_load(problem, "kp"),
-        settings=with_strips(settings, KPSettings, strips),
-        sample=sample,
-        curvatures=problem.curvatures,
-    )
-
-
-@register("kpec")
-def _kpec_method(
-    problem: NormalProblem, strips: int | None = None, settings: KPSettings | None = None, sample=None
-) -> ContactResult:
-    return solve_kpec(
-        problem.gap,
-        problem.e_star,
-        required_load(problem, "kpec"),
-        curvatures=problem.curvatures,
-        settings=with_strips(settings, KPSettings, strips),
-        sample=sample,
-    )
 
 
 __all__ = [

@@ -1,59 +1,93 @@
 """One entry point for every normal-contact method: ``solve(problem, method)``.
 
-A :class:`NormalProblem` holds what any method needs: the undeformed gap, the contact
-modulus, the load (or approach) and, for Hertz, the relative curvatures at the initial
-contact point. Methods register themselves in :data:`METHODS` by name; the CLI and sweeps
-only go through :func:`solve`.
+The registry imports the method modules and lists their adapters explicitly in
+:data:`METHODS`; nothing registers itself on import. A :class:`NormalProblem`
+(:mod:`.problem`, below every method) holds what any method needs: the undeformed gap, the
+contact modulus, the load (or approach) and, for Hertz, the relative curvatures at the
+initial contact point. The CLI and sweeps only go through :func:`solve`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
 
 from ..errors import InvalidInputError
 from ..results import ContactResult
-
-
-@dataclass(frozen=True)
-class NormalProblem:
-    """A normal contact problem of one patch.
-
-    Attributes:
-        gap: undeformed gap h(x, y) [m] (see :mod:`tcontact.gaps`).
-        e_star: contact modulus E* [Pa].
-        load: normal force Q [N] (None for approach control).
-        approach: rigid approach δ [m] (None for load control).
-        curvatures: relative curvatures (A, B) [1/m] at the initial contact point, for Hertz
-            (None if the gap has no meaningful quadratic approximation).
-        options: per-method keyword options, e.g. {"grid": {"settings": GridSettings(...)}}.
-    """
-
-    gap: object
-    e_star: float
-    load: float | None = None
-    approach: float | None = None
-    curvatures: tuple[float, float] | None = None
-    options: dict = field(default_factory=dict)
-
+from .grid import solve_grid
+from .hertz import hertz_result
+from .kik_piotrowski import KPSettings, solve_kp, solve_kpec
+from .problem import NormalProblem, problem_curvatures, required_load, with_strips
+from .strip import StripSettings, solve_strip
 
 Solver = Callable[..., ContactResult]
-METHODS: dict[str, Solver] = {}
 
 
-def register(name: str) -> Callable[[Solver], Solver]:
-    """Decorator: make ``func(problem, **options) -> ContactResult`` available as ``name``."""
+def _hertz(problem: NormalProblem) -> ContactResult:
+    return hertz_result(*problem_curvatures(problem, "hertz"), required_load(problem, "hertz"), problem.e_star)
 
-    def deco(func: Solver) -> Solver:
-        METHODS[name] = func
-        return func
 
-    return deco
+def _hertz_table(problem: NormalProblem) -> ContactResult:
+    curv = problem_curvatures(problem, "hertz-table")
+    return hertz_result(*curv, required_load(problem, "hertz-table"), problem.e_star, tabulated=True)
+
+
+def _grid(problem: NormalProblem, **options) -> ContactResult:
+    return solve_grid(problem.gap, problem.e_star, load=problem.load, approach=problem.approach, **options)
+
+
+def _strip(
+    problem: NormalProblem, strips: int | None = None, settings: StripSettings | None = None, sample=None
+) -> ContactResult:
+    return solve_strip(
+        problem.gap,
+        problem.e_star,
+        required_load(problem, "strip"),
+        settings=with_strips(settings, StripSettings, strips),
+        curvatures=problem.curvatures,
+        sample=sample,
+    )
+
+
+def _kp(problem: NormalProblem, strips: int | None = None, settings: KPSettings | None = None, sample=None) -> ContactResult:
+    return solve_kp(
+        problem.gap,
+        problem.e_star,
+        required_load(problem, "kp"),
+        settings=with_strips(settings, KPSettings, strips),
+        sample=sample,
+        curvatures=problem.curvatures,
+    )
+
+
+def _kpec(
+    problem: NormalProblem, strips: int | None = None, settings: KPSettings | None = None, sample=None
+) -> ContactResult:
+    return solve_kpec(
+        problem.gap,
+        problem.e_star,
+        required_load(problem, "kpec"),
+        curvatures=problem.curvatures,
+        settings=with_strips(settings, KPSettings, strips),
+        sample=sample,
+    )
+
+
+#: Every method by name: ``func(problem, **options) -> ContactResult`` (read-only).
+METHODS: Mapping[str, Solver] = MappingProxyType(
+    {
+        "hertz": _hertz,
+        "hertz-table": _hertz_table,
+        "grid": _grid,
+        "strip": _strip,
+        "kp": _kp,
+        "kpec": _kpec,
+    }
+)
 
 
 def solve(problem: NormalProblem, method: str = "grid", **options) -> ContactResult:
     """Solve ``problem`` with ``method`` (see :data:`METHODS`); options override problem.options."""
-    _load_builtin_methods()
     if method not in METHODS:
         raise InvalidInputError(f"unknown method {method!r}; available: {', '.join(sorted(METHODS))}")
     merged = {**problem.options.get(method, {}), **options}
@@ -61,58 +95,8 @@ def solve(problem: NormalProblem, method: str = "grid", **options) -> ContactRes
 
 
 def available_methods() -> list[str]:
-    _load_builtin_methods()
+    """The method names, sorted."""
     return sorted(METHODS)
 
 
-def _curvatures(problem: NormalProblem, method: str) -> tuple[float, float]:
-    curv = problem.curvatures
-    if curv is None:
-        curv = getattr(problem.gap, "curvatures", None)
-    if curv is None:
-        raise InvalidInputError(f"method {method!r} needs the relative curvatures A, B of the problem")
-    return curv
-
-
-def required_load(problem: NormalProblem, method: str) -> float:
-    """The problem's load [N]; a load-controlled ``method`` refuses approach control."""
-    if problem.load is None:
-        raise InvalidInputError(f"method {method!r} is load controlled: give a load in N")
-    return problem.load
-
-
-@register("hertz")
-def _hertz(problem: NormalProblem) -> ContactResult:
-    from .hertz import hertz_result
-
-    return hertz_result(*_curvatures(problem, "hertz"), required_load(problem, "hertz"), problem.e_star)
-
-
-@register("hertz-table")
-def _hertz_table(problem: NormalProblem) -> ContactResult:
-    from .hertz import hertz_result
-
-    curv = _curvatures(problem, "hertz-table")
-    return hertz_result(*curv, required_load(problem, "hertz-table"), problem.e_star, tabulated=True)
-
-
-@register("grid")
-def _grid(problem: NormalProblem, **options) -> ContactResult:
-    from .grid import solve_grid
-
-    return solve_grid(problem.gap, problem.e_star, load=problem.load, approach=problem.approach, **options)
-
-
-_BUILTIN_MODULES = ("tcontact.normal.strip", "tcontact.normal.kik_piotrowski")
-
-
-def _load_builtin_methods() -> None:
-    """Import optional method modules that register themselves (strip methods)."""
-    import importlib
-
-    for name in _BUILTIN_MODULES:
-        try:
-            importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name != name:
-                raise
+__all__ = ["METHODS", "NormalProblem", "available_methods", "solve"]

@@ -9,30 +9,21 @@ x_k and constant in y over the strip::
 Unknowns: the amplitudes p_k, the half-lengths c_k and the approach δ. Equations: the
 deformed gap h(x, y) − δ + u(x, y) vanishes at each strip's centre (x_k, y_k) and (mean of
 both sides) at its edges (x_k ± c_k, y_k), where u is the full 3D Boussinesq displacement
-of all strips (the paper's eq. 9); and the load Σ_k (π/2)·p_k·c_k·2w_k = Q. This is the
-reading of the method in ``DESIGN.md`` §3; Johnson, *Contact Mechanics* (1985), §5.9 gives
-the idea of slender strips, Knothe & Le The Hung (Comp. & Struct. 10(6), 1984, as cited by
+of all strips (the paper's eq. 9); and the load Σ_k (π/2)·p_k·c_k·2w_k = Q. The paper states
+the strip pressure and the contact condition but not which points collocate it; the centre
+and edge points above are our reading. Johnson, *Contact Mechanics* (1985), §5.9 gives the
+idea of slender strips, Knothe & Le The Hung (Comp. & Struct. 10(6), 1984, as cited by
 Piotrowski & Kik 2008) the semi-elliptic strip pressure for non-elliptic wheel/rail
-patches.
+patches. The strip influence integrals, the strip layout and the gap along strip lines are
+shared with Kik–Piotrowski (:mod:`tcontact.normal.strips`).
 
-Influence of a strip (derivation, not from a source): with x' = x_j + c_j·sin θ,
-
-    u_j(x, y) = (p_j c_j / (π E*)) ∫_{−π/2}^{π/2} cos²θ · G(x − x', y − y_j) dθ,
-    G(X, η)   = asinh((η + w_j)/|X|) − asinh((η − w_j)/|X|),
-
-G being the y'-integral of 1/r over the strip in closed form. G has a logarithmic
-singularity at X = 0 when the point lies within the strip's width and a near-singularity of
-width w_j when it lies just beside it; θ is therefore integrated by Gauss–Legendre on
-panels graded geometrically towards θ* = asin((x − x_j)/c_j) on both sides (an hp-graded
-rule that integrates log singularities to near machine precision). The Newton Jacobian
-needs only two more weights on the same nodes: ∂u_j/∂c_j = (p_j/(πE*))∫sin²θ·G dθ (Leibniz
-rule on x' = x_j + c_j sin θ) and ∂u_j/∂x = −(p_j/(πE*))∫sin θ·G dθ (integration by parts).
-
-The ends of every patch in y are found, not imposed by the strip grid: after each Newton
-solve the line load q_k = p_k·c_k of the three outermost strips is extrapolated
-quadratically to zero (exact for an ellipse, where q ∝ 1 − y²/b²) and the strips are laid
-anew over the new extent, until the ends stop moving. The start comes from the
-Kik–Piotrowski estimate (:mod:`tcontact.normal.kik_piotrowski`), which also finds the patches.
+The 2M + 1 equations of one layout are solved by damped Newton (:class:`_Newton`, one
+:meth:`~_Newton.step` per iteration). The ends of every patch in y are found, not imposed by
+the strip grid: after each Newton solve the line load q_k = p_k·c_k of the three outermost
+strips is extrapolated quadratically to zero (exact for an ellipse, where q ∝ 1 − y²/b²) and
+the strips are laid anew over the new extent, until the ends stop moving. The start comes
+from the Kik–Piotrowski estimate (:mod:`tcontact.normal.kik_piotrowski`), which also finds
+the patches.
 
 Limits: one pressure interval in x per strip (a patch must be convex in x, line by line);
 patches separated only in x are not resolved. All SI: m, N, Pa.
@@ -42,263 +33,24 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
-from ..results import ContactResult, Convergence, PatchSummary, PressureField
-from .methods import NormalProblem, register, required_load
-
-# --------------------------------------------------------------------------------------
-# Quadrature in θ and the influence integrals
-# --------------------------------------------------------------------------------------
-
-
-def _graded_rule(levels: int = 7, ratio: float = 0.2, order: int = 6) -> tuple[np.ndarray, np.ndarray]:
-    """Nodes t and weights on [0, 1], graded geometrically towards t = 0.
-
-    Panels [0, r^L], [r^L, r^(L−1)], ..., [r, 1] with ``order``-point Gauss–Legendre on each:
-    a log singularity at t = 0 is integrated with an error of about r^L·|ln r^L|.
-    """
-    edges = np.concatenate(([0.0], ratio ** np.arange(levels, -1, -1, dtype=float)))
-    g, gw = np.polynomial.legendre.leggauss(order)
-    lo, hi = edges[:-1, None], edges[1:, None]
-    nodes = (0.5 * (hi - lo) * (g[None, :] + 1.0) + lo).ravel()
-    weights = (0.5 * (hi - lo) * gw[None, :]).ravel()
-    return nodes, weights
-
-
-_T, _TW = _graded_rule()
-
-
-@dataclass(frozen=True)
-class StripInfluence:
-    """Influence integrals of strips j at query points q, each shape (nq, M).
-
-    ``cos2`` = ∫cos²θ·G dθ, ``sin2`` = ∫sin²θ·G dθ, ``sin1`` = ∫sin θ·G dθ (θ over −π/2…π/2),
-    in units of length⁰ (G is dimensionless). The displacement of strip j is
-    p_j·c_j·cos2/(πE*); see the module docstring.
-    """
-
-    cos2: np.ndarray
-    sin2: np.ndarray
-    sin1: np.ndarray
-
-
-def strip_influence(
-    xq: np.ndarray, yq: np.ndarray, x_c: np.ndarray, y_c: np.ndarray, w: np.ndarray, c: np.ndarray
-) -> StripInfluence:
-    """Influence integrals of M strips at nq points.
-
-    Pairs whose point lies farther than the strip's half-length c_j from the strip's
-    rectangle have a smooth integrand and get a plain 12-point Gauss rule; the others the
-    graded rule split at θ*.
-
-    Args:
-        xq, yq: query points, shape (nq,) [m].
-        x_c, y_c: strip centres, shape (M,) [m].
-        w: strip half-widths along y, shape (M,) [m].
-        c: strip half-lengths along x, shape (M,) [m], > 0.
-    """
-    xq = np.asarray(xq, dtype=float)
-    yq = np.asarray(yq, dtype=float)
-    x_c, y_c, w = (np.asarray(a, dtype=float) for a in (x_c, y_c, w))
-    c = np.maximum(np.asarray(c, dtype=float), 1e-300)
-    nq, M = xq.size, x_c.size
-    dx = np.maximum(np.abs(xq[:, None] - x_c[None, :]) - c[None, :], 0.0)
-    dy = np.maximum(np.abs(yq[:, None] - y_c[None, :]) - w[None, :], 0.0)
-    far = dx * dx + dy * dy > (c * c)[None, :]
-    out = [np.empty((nq, M)) for _ in range(3)]
-    qi, ji = np.nonzero(~far)
-    if qi.size:
-        for o, v in zip(out, _pair_integrals(xq[qi], yq[qi], x_c[ji], y_c[ji], w[ji], c[ji], graded=True)):
-            o[qi, ji] = v
-    qi, ji = np.nonzero(far)
-    if qi.size:
-        for o, v in zip(out, _pair_integrals(xq[qi], yq[qi], x_c[ji], y_c[ji], w[ji], c[ji], graded=False)):
-            o[qi, ji] = v
-    return StripInfluence(cos2=out[0], sin2=out[1], sin1=out[2])
-
-
-_GL, _GLW = np.polynomial.legendre.leggauss(12)
-
-
-def _pair_integrals(xq, yq, x_c, y_c, w, c, graded: bool):
-    """(∫cos²θ G, ∫sin²θ G, ∫sin θ G) for flat arrays of point–strip pairs, shape (P,)."""
-    xr = (xq - x_c) / c  # query x in strip units
-    half = 0.5 * math.pi
-    if graded:
-        theta_s = np.arcsin(np.clip(xr, -1.0, 1.0))
-        # Two panels per pair, each graded towards θ*: right [θ*, π/2], left [−π/2, θ*].
-        span_r = (half - theta_s)[:, None]
-        span_l = (theta_s + half)[:, None]
-        theta = np.concatenate((theta_s[:, None] + span_r * _T, theta_s[:, None] - span_l * _T), axis=1)
-        wts = np.concatenate((span_r * _TW, span_l * _TW), axis=1)
-    else:
-        theta = np.broadcast_to(half * _GL, (xq.size, _GL.size))
-        wts = np.broadcast_to(half * _GLW, theta.shape)
-    s = np.sin(theta)
-    X = np.abs((xr[:, None] - s) * c[:, None])
-    wj = w[:, None]
-    # Floor |X| far below any length of the problem: G stays finite at a node on θ*.
-    X = np.maximum(X, 1e-14 * (wj + c[:, None]))
-    e = (yq - y_c)[:, None]
-    Gw = (np.arcsinh((e + wj) / X) - np.arcsinh((e - wj) / X)) * wts
-    sin1 = (Gw * s).sum(axis=1)
-    sin2 = (Gw * s * s).sum(axis=1)
-    return Gw.sum(axis=1) - sin2, sin2, sin1
-
-
-# --------------------------------------------------------------------------------------
-# Strip data and its pressure field
-# --------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class StripSet:
-    """Semi-elliptic strip pressures, all arrays shape (M,), SI.
-
-    Attributes:
-        y: strip centre lines [m].
-        half_width: strip half-widths w_k along y [m].
-        x_centre: x_k, the strip's gap minimum (centre of its semi-ellipse) [m].
-        half_length: c_k, the semi-ellipse half-length along x [m].
-        amplitude: p_k, the pressure on the centre line [Pa].
-        group: index of the patch each strip belongs to (0, 1, ...).
-    """
-
-    y: np.ndarray
-    half_width: np.ndarray
-    x_centre: np.ndarray
-    half_length: np.ndarray
-    amplitude: np.ndarray
-    group: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
-
-    @property
-    def count(self) -> int:
-        return int(self.y.size)
-
-    @property
-    def line_force(self) -> np.ndarray:
-        """Force of each strip (π/2)·p_k·c_k·2w_k [N], shape (M,)."""
-        return math.pi * self.amplitude * self.half_length * self.half_width
-
-    def pressure_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        """Pressure [Pa] at points (x, y) [m] (broadcasting); 0 outside every strip."""
-        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
-        out = np.zeros(x.shape)
-        for k in range(self.count):
-            inside = np.abs(y - self.y[k]) <= self.half_width[k]
-            if not inside.any() or self.half_length[k] <= 0 or self.amplitude[k] <= 0:
-                continue
-            s = 1.0 - ((x[inside] - self.x_centre[k]) / self.half_length[k]) ** 2
-            out[inside] = np.maximum(out[inside], self.amplitude[k] * np.sqrt(np.clip(s, 0.0, None)))
-        return out
-
-    def summary(self, approach: float | None) -> PatchSummary:
-        """Patch summary from the strip data (closed forms, no sampling)."""
-        loaded = (self.amplitude > 0) & (self.half_length > 0)
-        if not loaded.any():
-            return PatchSummary(0.0, approach, 0.0, 0.0, 0.0, 0.0, (math.nan, math.nan))
-        f = np.where(loaded, self.line_force, 0.0)
-        force = float(f.sum())
-        xs = self.x_centre[loaded]
-        cs = self.half_length[loaded]
-        ys, ws = self.y[loaded], self.half_width[loaded]
-        return PatchSummary(
-            normal_force=force,
-            approach=approach,
-            p_max=float(self.amplitude[loaded].max()),
-            area=float((4.0 * cs * ws).sum()),
-            semi_axis_x=float(0.5 * ((xs + cs).max() - (xs - cs).min())),
-            semi_axis_y=float(0.5 * ((ys + ws).max() - (ys - ws).min())),
-            centroid=(float((f * self.x_centre).sum() / force), float((f * self.y).sum() / force)),
-        )
-
-    def field(self, sample: tuple[np.ndarray, np.ndarray] | None = None, cells: int = 96) -> PressureField:
-        """The pressure on cell centres: ``sample`` = (x (nx,), y (ny,)) [m], or a grid of
-        ``cells`` square cells along the longer side of the patch's bounding box (+10 %)."""
-        if sample is None:
-            loaded = self.amplitude > 0
-            x0 = float((self.x_centre - self.half_length)[loaded].min())
-            x1 = float((self.x_centre + self.half_length)[loaded].max())
-            y0 = float((self.y - self.half_width)[loaded].min())
-            y1 = float((self.y + self.half_width)[loaded].max())
-            cx, cy, hx, hy = 0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.55 * (x1 - x0), 0.55 * (y1 - y0)
-            d = 2.0 * max(hx, hy) / cells
-            nx, ny = max(4, math.ceil(2 * hx / d)), max(4, math.ceil(2 * hy / d))
-            x = cx + (np.arange(nx) - 0.5 * (nx - 1)) * d
-            y = cy + (np.arange(ny) - 0.5 * (ny - 1)) * d
-        else:
-            x, y = (np.asarray(a, dtype=float) for a in sample)
-        p = self.pressure_at(x[None, :], y[:, None])
-        return PressureField(x=x, y=y, pressure=p, contact=p > 0)
-
-
-def strip_displacement(strips: StripSet, xq: np.ndarray, yq: np.ndarray, e_star: float) -> np.ndarray:
-    """Normal displacement u [m] of the strip pressures at points (xq, yq), shape (nq,)."""
-    infl = strip_influence(xq, yq, strips.x_centre, strips.y, strips.half_width, strips.half_length)
-    return infl.cos2 @ (strips.amplitude * strips.half_length) / (math.pi * e_star)
-
-
-# --------------------------------------------------------------------------------------
-# Gap along strip lines
-# --------------------------------------------------------------------------------------
-
-
-def gap_window(gap, load: float, e_star: float, margin: float):
-    """The gap's window (protocol: ``window(load, e_star, margin)``), checked."""
-    window = getattr(gap, "window", None)
-    if window is None:
-        raise InvalidInputError("the gap must provide window(load, e_star, margin) for the strip methods")
-    return window(load, e_star, margin)
-
-
-def line_minima(gap, y: np.ndarray, x_min: float, x_max: float, samples: int = 257) -> tuple[np.ndarray, np.ndarray]:
-    """Gap minimum along x on each line y = y_k, found numerically.
-
-    Samples h on ``samples`` points of [x_min, x_max], then refines the best sample twice
-    by a parabola through it and its neighbours (exact for a gap quadratic in x).
-
-    Returns:
-        (x_c, h_min), both shape (M,) [m].
-    """
-    y = np.asarray(y, dtype=float)
-    xs = np.linspace(x_min, x_max, samples)
-    h = _eval_gap(gap, xs[None, :], y[:, None])
-    i = np.clip(np.argmin(h, axis=1), 1, samples - 2)
-    x_c = xs[i]
-    step = np.full(y.shape, xs[1] - xs[0])
-    for _ in range(2):
-        hm = _eval_gap(gap, x_c - step, y)
-        h0 = _eval_gap(gap, x_c, y)
-        hp = _eval_gap(gap, x_c + step, y)
-        curv = hp - 2.0 * h0 + hm
-        shift = np.where(curv > 0, -0.5 * step * (hp - hm) / np.where(curv > 0, curv, 1.0), 0.0)
-        x_c = np.clip(x_c + np.clip(shift, -step, step), x_min, x_max)
-        step = step / 16.0
-    return x_c, _eval_gap(gap, x_c, y)
-
-
-def _eval_gap(gap, x, y) -> np.ndarray:
-    x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
-    h = np.asarray(gap(x, y), dtype=float)
-    h = np.broadcast_to(h, x.shape)
-    if not np.all(np.isfinite(h)):
-        raise InvalidInputError("the gap is not finite on the strip lines: every gap value must be a finite length")
-    return h
-
-
-def gap_slope_x(gap, x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """∂h/∂x [-] at points (x, y) by central differences with step 1e-5·scale [m]."""
-    d = 1e-5 * np.asarray(scale, dtype=float)
-    return (_eval_gap(gap, x + d, y) - _eval_gap(gap, x - d, y)) / (2.0 * d)
-
-
-# --------------------------------------------------------------------------------------
-# Settings and the solver
-# --------------------------------------------------------------------------------------
+from ..gaps import Gap
+from ..results import MEASURE_COLLOCATION, ContactResult, Convergence
+from .kik_piotrowski import KPStart, kp_initial
+from .strips import (
+    StripInfluence,
+    StripLayout,
+    StripSet,
+    eval_gap,
+    gap_slope_x,
+    gap_window,
+    lay_strips,
+    strip_influence,
+)
 
 
 @dataclass(frozen=True)
@@ -339,109 +91,79 @@ class StripSettings:
             raise InvalidInputError(f"margin = {self.margin} must be >= 1")
 
 
-@dataclass
-class _Layout:
-    """Strip geometry of one layout: groups [(y_lo, y_hi)], per-strip arrays (M,)."""
-
-    groups: list
-    y: np.ndarray
-    w: np.ndarray
-    x_c: np.ndarray
-    h_min: np.ndarray
-    group: np.ndarray
+# --------------------------------------------------------------------------------------
+# Newton on the collocation equations of one layout
+# --------------------------------------------------------------------------------------
 
 
-def _allocate(groups: list, total: int) -> list[int]:
-    """Strips per group, ∝ width, at least 3 each where the total allows it."""
-    widths = np.array([hi - lo for lo, hi in groups])
-    floor = 3 if total >= 3 * len(groups) else 1
-    n = np.maximum(floor, np.floor(total * widths / widths.sum()).astype(int))
-    while n.sum() > total and (n > floor).any():
-        n[np.argmax(np.where(n > floor, n, -1))] -= 1
-    while n.sum() < total:
-        n[np.argmax(widths / n)] += 1
-    return [int(v) for v in n]
+class _Collocation:
+    """The 2M + 1 scaled collocation equations of one layout and their Jacobian.
 
+    Rows: centre (M), edge (M), load (1); columns: p (scaled P), c (scaled L), δ (scaled D),
+    with L the widest patch [m], P = Q/L² [Pa] and D = P·L/E* the displacement scale [m].
+    Strips that opened (``active`` False) are held at p_k = 0 with c_k frozen at ``c_fixed``.
+    """
 
-def _make_layout(gap, groups: list, total: int, x_window: tuple[float, float]) -> _Layout:
-    ys, ws, gs = [], [], []
-    for g, ((lo, hi), n) in enumerate(zip(groups, _allocate(groups, total))):
-        w = (hi - lo) / (2 * n)
-        ys.append(lo + (2 * np.arange(n) + 1) * w)
-        ws.append(np.full(n, w))
-        gs.append(np.full(n, g))
-    y, w, group = np.concatenate(ys), np.concatenate(ws), np.concatenate(gs)
-    x_c, h_min = line_minima(gap, y, *x_window)
-    return _Layout(list(groups), y, w, x_c, h_min, group)
-
-
-@dataclass
-class _NewtonState:
-    p: np.ndarray
-    c: np.ndarray
-    approach: float
-    iterations: int
-    residual: float
-    converged: bool
-    history: list
-
-
-def _newton(
-    gap,
-    lay: _Layout,
-    e_star: float,
-    load: float,
-    p: np.ndarray,
-    c: np.ndarray,
-    approach: float,
-    settings: StripSettings,
-    scales: tuple[float, float],
-) -> _NewtonState:
-    """Damped Newton on the 2M + 1 collocation equations of one layout."""
-    M = lay.y.size
-    L, P = scales
-    D = P * L / e_star  # displacement scale [m]
-    pie = math.pi * e_star
-    # A gap symmetric in x about one x_c for all strips has u(x_c − c) = u(x_c + c): the
-    # minus edges are then left out of the influence evaluation (a third of the work).
-    probe = 0.5 * max(float(np.max(c)), 1e-300)
-    # (1e-9 relative: the numerically found minima x_c scatter at that level.)
-    symmetric = bool(
-        np.ptp(lay.x_c) <= 1e-9 * L
-        and np.allclose(
-            _eval_gap(gap, lay.x_c + probe, lay.y), _eval_gap(gap, lay.x_c - probe, lay.y), rtol=1e-9, atol=1e-12 * L
+    def __init__(self, gap: Gap, lay: StripLayout, e_star: float, load: float, scales: tuple[float, float], c):
+        self.gap, self.lay, self.load = gap, lay, load
+        self.M = M = lay.y.size
+        self.L, self.P = scales
+        self.D = self.P * self.L / e_star  # displacement scale [m]
+        self.pie = math.pi * e_star
+        # A gap symmetric in x about one x_c for all strips has u(x_c − c) = u(x_c + c): the
+        # minus edges are then left out of the influence evaluation (a third of the work).
+        probe = 0.5 * max(float(np.max(c)), 1e-300)
+        L = self.L
+        # (1e-9 relative: the numerically found minima x_c scatter at that level.)
+        self.symmetric = bool(
+            np.ptp(lay.x_c) <= 1e-9 * L
+            and np.allclose(
+                eval_gap(gap, lay.x_c + probe, lay.y), eval_gap(gap, lay.x_c - probe, lay.y), rtol=1e-9, atol=1e-12 * L
+            )
         )
-    )
-    n_sets = 2 if symmetric else 3
-    yq = np.tile(lay.y, n_sets)
+        self.n_sets = 2 if self.symmetric else 3
+        self.yq = np.tile(lay.y, self.n_sets)
+        # Strips whose half-length collapses while Newton runs have opened (a neck between
+        # patches): they leave the system as p_k = 0 with c_k frozen (strips whose gap stays
+        # open carry no pressure); the next layout splits the patch there.
+        self.active = np.ones(M, dtype=bool)
+        self.c_fixed = np.zeros(M)
+        # Only interior strips may open this way; patch ends are the layout loop's business.
+        self.interior = np.zeros(M, dtype=bool)
+        for g in np.unique(lay.group):
+            idx = np.flatnonzero(lay.group == g)
+            self.interior[idx[2:-2]] = True
 
-    def evaluate(p, c, d):
-        xq = np.concatenate((lay.x_c, lay.x_c + c, lay.x_c - c)[:n_sets])
-        infl = strip_influence(xq, yq, lay.x_c, lay.y, lay.w, c)
-        if symmetric:
+    def evaluate(self, p, c, d):
+        """Scaled residuals (2M + 1,), the influence integrals and u at the query points."""
+        lay, M = self.lay, self.M
+        xq = np.concatenate((lay.x_c, lay.x_c + c, lay.x_c - c)[: self.n_sets])
+        infl = strip_influence(xq, self.yq, lay.x_c, lay.y, lay.w, c)
+        if self.symmetric:
             infl = StripInfluence(
                 cos2=np.concatenate((infl.cos2, infl.cos2[M:])),
                 sin2=np.concatenate((infl.sin2, infl.sin2[M:])),
                 sin1=np.concatenate((infl.sin1, -infl.sin1[M:])),
             )
-        u = infl.cos2 @ (p * c) / pie
-        h_plus = _eval_gap(gap, lay.x_c + c, lay.y)
-        h_minus = h_plus if symmetric else _eval_gap(gap, lay.x_c - c, lay.y)
+        u = infl.cos2 @ (p * c) / self.pie
+        h_plus = eval_gap(self.gap, lay.x_c + c, lay.y)
+        h_minus = h_plus if self.symmetric else eval_gap(self.gap, lay.x_c - c, lay.y)
         r_centre = lay.h_min - d + u[:M]
         r_edge = 0.5 * (h_plus + h_minus) - d + 0.5 * (u[M : 2 * M] + u[2 * M :])
-        r_load = math.pi * float((p * c * lay.w).sum()) - load
-        res = np.concatenate((r_centre / D, r_edge / D, [r_load / load]))
-        off = np.flatnonzero(~active)
-        res[off] = p[off] / P  # an opened strip: p_k = 0, c_k frozen
-        res[M + off] = (c[off] - c_fixed[off]) / L
+        r_load = math.pi * float((p * c * lay.w).sum()) - self.load
+        res = np.concatenate((r_centre / self.D, r_edge / self.D, [r_load / self.load]))
+        off = np.flatnonzero(~self.active)
+        res[off] = p[off] / self.P  # an opened strip: p_k = 0, c_k frozen
+        res[M + off] = (c[off] - self.c_fixed[off]) / self.L
         return res, infl, u
 
-    def jacobian(p, c, infl):
+    def jacobian(self, p, c, infl: StripInfluence) -> np.ndarray:
+        """∂(scaled residuals)/∂(scaled unknowns), shape (2M + 1, 2M + 1)."""
+        lay, M, pie, P, L, D = self.lay, self.M, self.pie, self.P, self.L, self.D
         J = np.zeros((2 * M + 1, 2 * M + 1))
         ux = -(infl.sin1 @ p) / pie  # ∂u/∂x at every query point
-        slope_p = gap_slope_x(gap, lay.x_c + c, lay.y, c)
-        slope_m = gap_slope_x(gap, lay.x_c - c, lay.y, c)
-        # Rows: centre, edge, load; columns: p (scaled P), c (scaled L), δ (scaled D).
+        slope_p = gap_slope_x(self.gap, lay.x_c + c, lay.y, c)
+        slope_m = gap_slope_x(self.gap, lay.x_c - c, lay.y, c)
         J[:M, :M] = infl.cos2[:M] * c[None, :] / pie * P / D
         J[:M, M : 2 * M] = infl.sin2[:M] * p[None, :] / pie * L / D
         cos2_e = 0.5 * (infl.cos2[M : 2 * M] + infl.cos2[2 * M :])
@@ -451,70 +173,113 @@ def _newton(
         own = 0.5 * (slope_p - slope_m) + 0.5 * (ux[M : 2 * M] - ux[2 * M :])
         J[M + np.arange(M), M + np.arange(M)] += own * L / D
         J[: 2 * M, 2 * M] = -1.0
-        J[2 * M, :M] = math.pi * c * lay.w / load * P
-        J[2 * M, M : 2 * M] = math.pi * p * lay.w / load * L
-        off = np.flatnonzero(~active)
+        J[2 * M, :M] = math.pi * c * lay.w / self.load * P
+        J[2 * M, M : 2 * M] = math.pi * p * lay.w / self.load * L
+        off = np.flatnonzero(~self.active)
         J[off, :] = 0.0
         J[M + off, :] = 0.0
         J[off, off] = 1.0
         J[M + off, M + off] = 1.0
         return J
 
-    # Strips whose half-length collapses while Newton runs have opened (a neck between
-    # patches): they leave the system as p_k = 0 with c_k frozen (the DESIGN's "strips whose
-    # gap stays open carry p_k = 0"); the next layout splits the patch there.
-    active = np.ones(M, dtype=bool)
-    c_fixed = np.zeros(M)
-    # Only interior strips may open this way; patch ends are the layout loop's business.
-    interior = np.zeros(M, dtype=bool)
-    for g in np.unique(lay.group):
-        idx = np.flatnonzero(lay.group == g)
-        interior[idx[2:-2]] = True
-    history = []
-    res, infl, _ = evaluate(p, c, approach)
-    norm = float(np.linalg.norm(res))
-    converged = False
-    it = 0
-    stalled_from = 0
-    update = math.inf
-    for _ in range(settings.max_iterations):
-        it += 1
-        J = jacobian(p, c, infl)
-        try:
-            step = np.linalg.solve(J, -res)
-        except np.linalg.LinAlgError:
-            break
-        dp, dc, dd = step[:M] * P, step[M : 2 * M] * L, step[2 * M] * D
+
+@dataclass
+class _NewtonState:
+    """The outcome of Newton on one layout: p, c shape (M,) [Pa, m], δ [m]."""
+
+    p: np.ndarray
+    c: np.ndarray
+    approach: float
+    iterations: int
+    residual: float
+    converged: bool
+    history: list
+
+
+class _Newton:
+    """Damped Newton on one layout's collocation equations; :meth:`step` is one iteration."""
+
+    def __init__(self, system: _Collocation, p, c, approach: float, tolerance: float):
+        self.system, self.tolerance = system, tolerance
+        self.p, self.c, self.approach = p, c, approach
+        self.res, self.infl, _ = system.evaluate(p, c, approach)
+        self.norm = float(np.linalg.norm(self.res))
+        self.history: list = []
+        self.iterations = 0
+        self.stalled_from = 0
+
+    def _line_search(self, step: np.ndarray) -> float:
+        """Backtracking on the residual norm along ``step``; the state moves; returns λ."""
+        M, sysm = self.system.M, self.system
+        dp, dc, dd = step[:M] * sysm.P, step[M : 2 * M] * sysm.L, step[2 * M] * sysm.D
         # Keep every half-length positive: never shrink one by more than 80 % in a step.
-        shrink = np.where(dc < 0, -0.8 * c / np.where(dc < 0, dc, -1.0), np.inf)
+        shrink = np.where(dc < 0, -0.8 * self.c / np.where(dc < 0, dc, -1.0), np.inf)
         lam = min(1.0, float(shrink.min()))
         while True:
-            p_n, c_n, d_n = p + lam * dp, c + lam * dc, approach + lam * dd
-            res_n, infl_n, _ = evaluate(p_n, c_n, d_n)
+            p_n, c_n, d_n = self.p + lam * dp, self.c + lam * dc, self.approach + lam * dd
+            res_n, infl_n, _ = sysm.evaluate(p_n, c_n, d_n)
             norm_n = float(np.linalg.norm(res_n))
-            if norm_n <= (1.0 - 1e-4 * lam) * norm or lam < 1e-3 or norm_n < settings.tolerance:
+            if norm_n <= (1.0 - 1e-4 * lam) * self.norm or lam < 1e-3 or norm_n < self.tolerance:
                 break
             lam *= 0.5
-        p, c, approach, res, infl, norm = p_n, c_n, d_n, res_n, infl_n, norm_n
+        self.p, self.c, self.approach, self.res, self.infl, self.norm = p_n, c_n, d_n, res_n, infl_n, norm_n
+        return lam
+
+    def _open_collapsed(self) -> bool:
+        """Take interior strips whose half-length collapsed out of the system; True if any."""
+        sysm = self.system
+        collapsed = sysm.active & sysm.interior & (self.c < 1e-3 * self.c.max())
+        if not (collapsed.any() and sysm.active.sum() - collapsed.sum() >= 3):
+            return False
+        sysm.active &= ~collapsed
+        sysm.c_fixed[collapsed] = self.c[collapsed]
+        self.p = np.where(collapsed, 0.0, self.p)
+        self.res, self.infl, _ = sysm.evaluate(self.p, self.c, self.approach)
+        self.norm = float(np.linalg.norm(self.res))
+        self.stalled_from = len(self.history)
+        return True
+
+    def step(self) -> bool | None:
+        """One Newton iteration: True converged, False failed (singular or stagnating), None go on."""
+        self.iterations += 1
+        J = self.system.jacobian(self.p, self.c, self.infl)
+        try:
+            step = np.linalg.solve(J, -self.res)
+        except np.linalg.LinAlgError:
+            return False
+        lam = self._line_search(step)
         update = float(np.max(np.abs(lam * step)))
-        history.append(norm)
-        collapsed = active & interior & (c < 1e-3 * c.max())
-        if collapsed.any() and active.sum() - collapsed.sum() >= 3:
-            active &= ~collapsed
-            c_fixed[collapsed] = c[collapsed]
-            p = np.where(collapsed, 0.0, p)
-            res, infl, _ = evaluate(p, c, approach)
-            norm = float(np.linalg.norm(res))
-            stalled_from = len(history)
-            continue
-        if len(history) - stalled_from > 8 and norm > 0.5 * history[-9]:
-            break  # stagnating: this layout has no solution nearby
+        self.history.append(self.norm)
+        if self._open_collapsed():
+            return None
+        if len(self.history) - self.stalled_from > 8 and self.norm > 0.5 * self.history[-9]:
+            return False  # stagnating: this layout has no solution nearby
         # The quadrature rule moves with c (it is graded at θ*), so the residual has a floor
         # near 1e-10 that the analytic Jacobian does not see: stop on either measure.
-        if update < settings.tolerance or norm < settings.tolerance:
-            converged = True
-            break
-    return _NewtonState(p, c, approach, it, norm, converged, history)
+        if update < self.tolerance or self.norm < self.tolerance:
+            return True
+        return None
+
+    def run(self, max_iterations: int) -> _NewtonState:
+        """Iterate up to ``max_iterations`` steps."""
+        converged = False
+        for _ in range(max_iterations):
+            outcome = self.step()
+            if outcome is not None:
+                converged = outcome
+                break
+        return _NewtonState(self.p, self.c, self.approach, self.iterations, self.norm, converged, self.history)
+
+
+def _newton(gap: Gap, lay: StripLayout, e_star, load, p, c, approach, settings: StripSettings, scales) -> _NewtonState:
+    """Damped Newton on the 2M + 1 collocation equations of one layout."""
+    system = _Collocation(gap, lay, e_star, load, scales, c)
+    return _Newton(system, p, c, approach, settings.tolerance).run(settings.max_iterations)
+
+
+# --------------------------------------------------------------------------------------
+# Patch ends: where the line load vanishes
+# --------------------------------------------------------------------------------------
 
 
 def _extrapolate_end(y: np.ndarray, q: np.ndarray, side: int, current: float) -> float:
@@ -546,7 +311,7 @@ def _extrapolate_end(y: np.ndarray, q: np.ndarray, side: int, current: float) ->
 _END_DAMPING = 0.45
 
 
-def _new_groups(lay: _Layout, p: np.ndarray, c: np.ndarray, memory: dict) -> tuple[list, float]:
+def _new_groups(lay: StripLayout, p: np.ndarray, c: np.ndarray, memory: dict) -> tuple[list, float]:
     """Patch ends moved to where each patch's line load vanishes; largest relative move.
 
     The extrapolated end t(e) of a layout with end e defines f(e) = t(e) − e, zero at the
@@ -616,7 +381,7 @@ def _new_groups(lay: _Layout, p: np.ndarray, c: np.ndarray, memory: dict) -> tup
 NECK_FRACTION = 0.01
 
 
-def _split_necks(lay: _Layout, q: np.ndarray) -> list | None:
+def _split_necks(lay: StripLayout, q: np.ndarray) -> list | None:
     """Patches split at interior runs of (nearly) unloaded strips; None if there are none.
 
     The new inner ends are the outer edges of the last loaded strips; the end update of
@@ -644,7 +409,7 @@ def _split_necks(lay: _Layout, q: np.ndarray) -> list | None:
     return out if changed else None
 
 
-def _after_failure(failed: _Layout, good: _Layout | None, memory: dict) -> list:
+def _after_failure(failed: StripLayout, good: StripLayout | None, memory: dict) -> list:
     """Patches for a retry after Newton failed on ``failed``: half-way back to ``good``."""
     if good is None or len(good.groups) != len(failed.groups):
         return _shrink(failed.groups, 0.85)
@@ -687,7 +452,7 @@ def _merge(groups: list) -> list:
     return out
 
 
-def _interpolate(lay_old: _Layout, p: np.ndarray, c: np.ndarray, lay_new: _Layout) -> tuple[np.ndarray, np.ndarray]:
+def _interpolate(lay_old: StripLayout, p: np.ndarray, c: np.ndarray, lay_new: StripLayout) -> tuple[np.ndarray, np.ndarray]:
     """Warm start on a new layout: p and c interpolated in y, falling to zero at new ends.
 
     Where a patch grew, the old end strip (often loaded like a punch edge) must not be
@@ -710,66 +475,60 @@ def _interpolate(lay_old: _Layout, p: np.ndarray, c: np.ndarray, lay_new: _Layou
     return p_new, c_new
 
 
-def strip_solution(
-    gap,
-    e_star: float,
-    load: float,
-    *,
-    settings: StripSettings | None = None,
-    curvatures: tuple[float, float] | None = None,
-    sample: tuple[np.ndarray, np.ndarray] | None = None,
-) -> tuple[ContactResult, StripSet]:
-    """Solve the normal contact with the paper's strip method (load controlled).
+# --------------------------------------------------------------------------------------
+# The layout loop and the solver
+# --------------------------------------------------------------------------------------
 
-    Args:
-        gap: undeformed gap, callable h(x, y) [m] with ``window(load, e_star, margin)``
-            (:mod:`tcontact.gaps`).
-        e_star: contact modulus E* [Pa].
-        load: normal force Q [N].
-        settings: discretisation and iteration settings (:class:`StripSettings`).
-        curvatures: relative curvatures (A, B) [1/m] at the initial contact point, used
-            only to start from KPEC instead of KP when given.
-        sample: cell centres (x (nx,), y (ny,)) [m] to sample the pressure field on
-            (e.g. the grid solver's, for point-by-point comparison).
 
-    Returns:
-        (result, strips): a :class:`ContactResult` with method "strip", ``strips`` = M, the patch summary
-        from the strip data, the pressure field and a Newton :class:`Convergence` record
-        (iterations summed over all layouts; ``residual`` the final scaled residual norm),
-        and the :class:`StripSet` of the solution.
+@dataclass
+class _Outcome:
+    """The last good layout, its Newton solution and the loop's record."""
 
-    Raises:
-        InvalidInputError: bad load, modulus, settings or gap.
-        NoContactError: no patch is found.
-        NotConvergedError: Newton or the layout loop did not converge (result attached).
-    """
-    from .kik_piotrowski import kp_initial
+    lay: StripLayout
+    state: _NewtonState
+    move: float
+    iterations: int
+    history: list
+    layouts: int
 
-    start = time.perf_counter()
-    settings = settings or StripSettings()
-    e_star = require_finite_positive("contact modulus E*", e_star, "Pa")
-    load = require_finite_positive("normal load Q", load, "N")
-    window = gap_window(gap, load, e_star, settings.margin)
-    x_window = (window.x_min, window.x_max)
 
-    init = kp_initial(gap, e_star, load, window, curvatures=curvatures)
-    x_window = init.solution.lines.x_window  # KP may have enlarged the window
-    # KP's patches are usually wider in y than the elastic ones; strips outside the true
-    # patch would need tension and make the collocation equations singular. Start inside
-    # (shrunk about each patch centre) and let the end extrapolation grow the patches.
-    groups = _shrink(init.groups, 0.95)
-    L = max(hi - lo for lo, hi in init.groups)
-    P = load / (L * L)
-    lay = _make_layout(gap, groups, settings.strips, x_window)
-    p, c = init.line_values(lay.y, lay.x_c, lay.h_min, gap, x_window)
-    approach = init.approach
+class _StripStart:
+    """The KP(EC) start: its patches, the window, the scales and start values on a layout."""
+
+    def __init__(self, gap: Gap, e_star: float, load: float, settings: StripSettings, curvatures):
+        window = gap_window(gap, load, e_star, settings.margin)
+        self.gap, self.settings = gap, settings
+        self.init: KPStart = kp_initial(gap, e_star, load, window, curvatures=curvatures)
+        self.x_window = self.init.x_window  # KP may have enlarged the window
+        L = max(hi - lo for lo, hi in self.init.groups)
+        self.scales = (L, load / (L * L))
+
+    def layout(self, groups: list) -> StripLayout:
+        return lay_strips(self.gap, groups, self.settings.strips, self.x_window)
+
+    def first_layout(self) -> StripLayout:
+        # KP's patches are usually wider in y than the elastic ones; strips outside the true
+        # patch would need tension and make the collocation equations singular. Start inside
+        # (shrunk about each patch centre) and let the end extrapolation grow the patches.
+        return self.layout(_shrink(self.init.groups, 0.95))
+
+    def values(self, lay: StripLayout) -> tuple[np.ndarray, np.ndarray, float]:
+        """KP's p, c on the strips of ``lay`` and its approach δ."""
+        p, c = self.init.line_values(lay.y, lay.x_c, lay.h_min, self.gap, self.x_window)
+        return p, c, self.init.approach
+
+
+def _iterate_layouts(gap: Gap, e_star: float, load: float, settings: StripSettings, start: _StripStart) -> _Outcome:
+    """Newton on a layout, the patch ends moved, strips laid anew, until the ends settle."""
+    lay = start.first_layout()
+    p, c, approach = start.values(lay)
     its, history, layouts, retries = 0, [], 0, 0
     state = prev = None
     move = math.inf
     memory: dict = {}
     for _ in range(settings.max_layouts):
         layouts += 1
-        state = _newton(gap, lay, e_star, load, p, c, approach, settings, (L, P))
+        state = _newton(gap, lay, e_star, load, p, c, approach, settings, start.scales)
         its += state.iterations
         history += state.history
         if not state.converged or not _healthy(state):
@@ -777,12 +536,9 @@ def strip_solution(
                 break
             # Newton failed on this layout (a patch end too far out): pull the ends in.
             retries += 1
-            lay = _make_layout(
-                gap, _after_failure(lay, None if prev is None else prev[0], memory), settings.strips, x_window
-            )
+            lay = start.layout(_after_failure(lay, None if prev is None else prev[0], memory))
             if prev is None:
-                p, c = init.line_values(lay.y, lay.x_c, lay.h_min, gap, x_window)
-                approach = init.approach
+                p, c, approach = start.values(lay)
             else:
                 p, c = _interpolate(prev[0], prev[1].p, prev[1].c, lay)
                 approach = prev[1].approach
@@ -793,28 +549,34 @@ def strip_solution(
             raise NoContactError("every strip patch opened: the strip method found no contact")
         if move < settings.end_tolerance and len(groups_new) == len(lay.groups):
             break
-        lay_new = _make_layout(gap, groups_new, settings.strips, x_window)
+        lay_new = start.layout(groups_new)
         p, c = _interpolate(lay, state.p, state.c, lay_new)
         approach = state.approach
         lay = lay_new
     if prev is not None:
         lay, state = prev  # the last good layout and its solution (a relayout may follow it)
-    converged = bool(state.converged and move < settings.end_tolerance)
+    return _Outcome(lay, state, move, its, history, layouts)
+
+
+def _strip_result(out: _Outcome, settings: StripSettings, sample, start: float) -> tuple[ContactResult, StripSet]:
+    """The result of the loop's outcome; raises NotConvergedError (result attached) if it failed."""
+    lay, state = out.lay, out.state
+    converged = bool(state.converged and out.move < settings.end_tolerance)
     strips = StripSet(
         y=lay.y, half_width=lay.w, x_centre=lay.x_c, half_length=state.c, amplitude=state.p, group=lay.group
     )
-    summary = strips.summary(state.approach)
     conv = Convergence(
-        iterations=its,
+        iterations=out.iterations,
         residual=state.residual,
-        residual_history=np.asarray(history),
+        residual_history=np.asarray(out.history),
         converged=converged,
         tolerance=settings.tolerance,
         wall_time=time.perf_counter() - start,
+        measure=MEASURE_COLLOCATION,
     )
     result = ContactResult(
         method="strip",
-        summary=summary,
+        summary=strips.summary(state.approach),
         pressure=strips.field(sample, settings.cells),
         convergence=conv,
         wall_time=time.perf_counter() - start,
@@ -824,49 +586,58 @@ def strip_solution(
         why = (
             f"Newton stopped at residual {state.residual:.3g} after {state.iterations} iterations"
             if not state.converged
-            else f"patch ends still moved by {move:.2g} of the width after {layouts} layouts"
+            else f"patch ends still moved by {out.move:.2g} of the width after {out.layouts} layouts"
         )
         raise NotConvergedError(f"the strip method did not converge: {why}", result)
     return result, strips
 
 
-def solve_strip(gap, e_star: float, load: float, **kwargs) -> ContactResult:
+def strip_solution(
+    gap: Gap,
+    e_star: float,
+    load: float,
+    *,
+    settings: StripSettings | None = None,
+    curvatures: tuple[float, float] | None = None,
+    sample: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[ContactResult, StripSet]:
+    """Solve the normal contact with the paper's strip method (load controlled).
+
+    Args:
+        gap: undeformed gap h(x, y) [m] with ``window(load, e_star, margin)``
+            (a :class:`tcontact.gaps.Gap`).
+        e_star: contact modulus E* [Pa].
+        load: normal force Q [N].
+        settings: discretisation and iteration settings (:class:`StripSettings`).
+        curvatures: relative curvatures (A, B) [1/m] at the initial contact point, used
+            only to start from KPEC instead of KP when given (else the gap's, if it states them).
+        sample: cell centres (x (nx,), y (ny,)) [m] to sample the pressure field on
+            (e.g. the grid solver's, for point-by-point comparison).
+
+    Returns:
+        (result, strips): a :class:`ContactResult` with method "strip", ``strips`` = M, the
+        patch summary from the strip data, the pressure field and a Newton
+        :class:`Convergence` record (iterations summed over all layouts; ``residual`` the
+        final scaled collocation residual norm of the last Newton solve, ``measure`` says so),
+        and the :class:`StripSet` of the solution.
+
+    Raises:
+        InvalidInputError: bad load, modulus, settings or gap.
+        NoContactError: no patch is found.
+        NotConvergedError: Newton or the layout loop did not converge (result attached).
+    """
+    start = time.perf_counter()
+    settings = settings or StripSettings()
+    e_star = require_finite_positive("contact modulus E*", e_star, "Pa")
+    load = require_finite_positive("normal load Q", load, "N")
+    begin = _StripStart(gap, e_star, load, settings, curvatures)
+    outcome = _iterate_layouts(gap, e_star, load, settings, begin)
+    return _strip_result(outcome, settings, sample, start)
+
+
+def solve_strip(gap: Gap, e_star: float, load: float, **kwargs) -> ContactResult:
     """The strip method's :class:`ContactResult`; see :func:`strip_solution` for arguments."""
     return strip_solution(gap, e_star, load, **kwargs)[0]
 
 
-def with_strips(settings, default, strips: int | None):
-    """``settings`` (or ``default()`` when None) with its ``strips`` replaced when given."""
-    from dataclasses import replace
-
-    settings = default() if settings is None else settings
-    return settings if strips is None else replace(settings, strips=strips)
-
-
-@register("strip")
-def _strip_method(
-    problem: NormalProblem, strips: int | None = None, settings: StripSettings | None = None, sample=None
-) -> ContactResult:
-    return solve_strip(
-        problem.gap,
-        problem.e_star,
-        required_load(problem, "strip"),
-        settings=with_strips(settings, StripSettings, strips),
-        curvatures=problem.curvatures,
-        sample=sample,
-    )
-
-
-# The KP methods register themselves on import; importing them here keeps one entry point.
-from . import kik_piotrowski as _kik_piotrowski  # noqa: E402,F401
-
-__all__ = [
-    "StripInfluence",
-    "StripSet",
-    "StripSettings",
-    "line_minima",
-    "solve_strip",
-    "strip_displacement",
-    "strip_influence",
-    "strip_solution",
-]
+__all__ = ["StripSettings", "solve_strip", "strip_solution"]
