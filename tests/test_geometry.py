@@ -1,7 +1,9 @@
-"""Installation and contact search: S1002 on UIC60 1:40 against the paper's Tab. 2."""
+"""Installation and contact search: S1002 on UIC60 1:40 against the paper's Tab. 2
+(Lack & Gerlici) and the independent 60E1 point table tests/data/uic60.csv."""
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -36,8 +38,11 @@ def test_standard_installation_geometry():
     assert rail.surface(y_gp)[0] == pytest.approx(z_top + 14 * MM, abs=1e-9)
     y_tl = taping_line_position(uic60(), inst)
     assert (y_tl - y_gp) / MM == pytest.approx(32.5)
-    # profiles.md: at zero shift the taping line is about 3.04 mm gauge-side of the rail axis
-    # and 10.54 mm gauge-side of the inclined rail's top point.
+    # Gauge 1435 mm (14 mm below the top of rail) and flange-back spacing 1360 mm put the taping
+    # line 1360/2 + 70 = 750 mm from the track centre, 32.5 mm field-side of the gauge point
+    # (asserted above); on the 1:40 inclined 60E1 that is 3.04 mm gauge-side of the rail axis
+    # and 10.54 mm gauge-side of the inclined rail's top point (the project's reference
+    # calculation of the standard installation, independent of this code).
     assert y_tl / MM == pytest.approx(-3.04, abs=0.02)
     y = np.linspace(-10, 20, 30001) * MM
     y_top = y[np.argmin(rail.surface(y)[0])]
@@ -45,26 +50,62 @@ def test_standard_installation_geometry():
     assert taping_line_position(uic60(), inst.shifted(2 * MM)) == pytest.approx(y_tl + 2 * MM)
 
 
+def _csv_radius(y_mm: float) -> tuple[float, float]:
+    """Signed rail radius [mm] at y [mm] from tests/data/uic60.csv (an independent point table
+    of the 60E1 definition) and the distance [mm] from y to the nearest joint of its arcs."""
+    rows = [ln.split(",") for ln in (Path(__file__).parent / "data" / "uic60.csv").read_text().splitlines()
+            if ln and not ln.startswith("#") and not ln.startswith("y_mm")]
+    y = np.array([float(r[0]) for r in rows])
+    radius = np.array([float(r[2]) for r in rows])
+    joints = 0.5 * (y[1:] + y[:-1])[radius[1:] != radius[:-1]]
+    return float(radius[np.argmin(np.abs(y - y_mm))]), float(np.abs(joints - y_mm).min())
+
+
+#: Shifts next to the S1002 tread inflection (|R| = ∞ at y_wheel = +14.08 mm): the wheel radius
+#: is huge and changes sign there, so it is compared as a curvature.
+NEAR_INFLECTION = (-7, -6, -5, -4)
+
+
 @pytest.mark.parametrize("shift", sorted(TAB2))
-def test_tab2_curvature_radii(searches, shift):
+def test_tab2_wheel_radius(searches, shift):
+    """Wheel radius within 2.5 % of the paper's Tab. 2 (measured worst 2.2 % at −8 mm); next to
+    the tread inflection the wheel curvature within 3.5e-5 1/mm of the paper's (measured worst
+    3.3e-5 at −4 mm; 1 % of the rail's 1/300 mm, so B = ½(1/R_w + 1/R_r) agrees within 1 %).
+
+    At −6 mm the radius has the opposite sign: ours is concave (−18.6 m), while the paper's
+    30 185 mm continues its convex run from −10 mm (the paper prints magnitudes; its inflection
+    lies between −6 and −5 mm, ours between −7 and −6 mm).
+    """
     p = searches[shift].contact
     assert p.clearance == 0.0
-    wheel_paper, rail_paper = TAB2[shift]
-    rw, rr = abs(p.wheel_radius) / MM, abs(p.rail_radius) / MM
-    if shift in (-7, -6, -5, -4):
-        # Next to the tread inflection (y = 14.08 mm) the radius is huge and steep in y; the
-        # lateral relative curvature it feeds into Hertz still agrees (profiles.md: 5-6 %).
-        b_ours = 1 / p.wheel_radius + 1 / p.rail_radius
-        b_paper = math.copysign(1 / wheel_paper, p.wheel_radius) / MM + 1 / (rail_paper * MM)
-        assert b_ours == pytest.approx(b_paper, rel=0.02)
-        assert rw == pytest.approx(wheel_paper, rel=0.07) or shift == -6
+    wheel_paper = TAB2[shift][0]
+    rw = abs(p.wheel_radius) / MM
+    if shift in NEAR_INFLECTION:
+        assert abs(1 / rw - 1 / wheel_paper) < 3.5e-5
     else:
         assert rw == pytest.approx(wheel_paper, rel=0.025)
-    if shift == 1:
-        assert rr == 80.0 or rr == pytest.approx(80.0)  # paper 93.87: just past the R300/R80 joint
-        assert -11.5 * MM < p.y_rail < -10.5 * MM
-    else:
-        assert rr == pytest.approx(rail_paper, rel=0.06)
+
+
+@pytest.mark.parametrize("shift", sorted(TAB2))
+def test_tab2_rail_radius_is_the_arc_under_the_contact_point(searches, shift):
+    """The rail radius is that of the 60E1 arc (R300, R80, R13) the contact point lies on, read
+    from the independent point table tests/data/uic60.csv; the paper's Tab. 2 agrees within
+    0.2 % (worst 0.17 %, 80.14 mm at +3 mm) on the R300 and R80 arcs away from the joints.
+
+    The paper's 93.87 mm at +1 mm and 81.68 mm at +2 mm are no radius of the head: the contact
+    point lies on the R80 arc 0.87 mm and 1.6 mm past the R300/R80 joint (y = −10.49 mm); its
+    13.72 mm at +6 mm is 5 % off the R13 arc. Those three are not reproduced.
+    """
+    p = searches[shift].contact
+    rr = abs(p.rail_radius) / MM
+    r_csv, to_joint = _csv_radius(p.y_rail / MM)
+    if to_joint > 0.1:  # the table's 0.1 mm spacing cannot place a point closer to a joint
+        assert rr == pytest.approx(abs(r_csv), rel=1e-9)
+    if shift in (1, 2):
+        assert rr == pytest.approx(80.0, rel=1e-9)
+        assert -12.5 * MM < p.y_rail < -10.49 * MM  # on R80, past the R300/R80 joint
+    elif shift != 6:
+        assert rr == pytest.approx(TAB2[shift][1], rel=2e-3)
 
 
 def test_contact_moves_and_flange_jump(searches):
@@ -78,7 +119,8 @@ def test_contact_moves_and_flange_jump(searches):
         p = searches[s].contact
         assert math.radians(60) < p.contact_angle < math.radians(71)
         assert p.y_wheel < -38 * MM  # on the flange face
-    # Second points: shift 0 has a tread point ~0.008 mm from touching (profiles.md).
+    # Second points: shift 0 has a tread point ~0.008 mm from touching (the same reference
+    # calculation: a minimum-vertical-gap search of the standard installation).
     second = [p for p in searches[0].points if p.index == 1][0]
     assert second.clearance / MM == pytest.approx(0.008, abs=0.002)
     assert searches[0].gap_at(second.y_track) == pytest.approx(second.clearance, abs=1e-9)

@@ -44,7 +44,8 @@ def _table():
 
 @pytest.mark.parametrize("row", _table()[::3], ids=lambda r: f"theta{r['theta_deg']:g}")
 def test_exact_against_independent_mn_table(row, e_star):
-    """m, n computed elsewhere (shared/reference/data) for a = m c, b = n c."""
+    """m, n from tests/data/hertz_mn_table.csv, computed independently of this code from
+    complete elliptic integrals (provenance in tests/data/README.md), for a = m c, b = n c."""
     A = 1.0
     cos_t = math.cos(math.radians(row["theta_deg"]))
     B = (1 + cos_t) / (1 - cos_t)  # exact; the table's B/A column is rounded
@@ -90,22 +91,32 @@ def test_paper_tab1_exact_row_300_300(e_star):
     assert sol.area * 1e6 == pytest.approx(106.67, abs=0.005)
 
 
-@pytest.mark.parametrize(
-    "r1, ax2, ay2, area, pmax",
-    [(300, 11.65, 11.65, 106.7, 1406.2), (460, 14.47, 10.89, 123.7, 1212.5), (625, 16.91, 10.42, 138.39, 1083.9)],
-)
-def test_tabulated_against_paper_tab1(r1, ax2, ay2, area, pmax, e_star):
-    """The paper's Hertz rows (full axes 2a, 2b in mm) are reproduced within the table's precision.
+# Lack & Gerlici, Tab. 1, Hertz rows: wheel radius R1 [mm] (rail R2 = 300 mm), full axes
+# 2a, 2b [mm], area [mm²], p_max [MPa], for Q = 100 kN, E = 2.1e5 MPa, ν = 0.277.
+PAPER_TAB1_HERTZ = [(300, 11.65, 11.65, 106.7, 1406.2), (460, 14.47, 10.89, 123.7, 1212.5),
+                    (625, 16.91, 10.42, 138.39, 1083.9)]
 
-    The paper's own rows sit 0.6–1.5 % above the exact solution (shared/reference/profiles.md), so
-    the printed-table variant is held to 1.6 % of them, and to 0.3 % of the exact solution.
+
+@pytest.mark.parametrize("r1, ax2, ay2, area, pmax", PAPER_TAB1_HERTZ)
+def test_tabulated_against_paper_tab1(r1, ax2, ay2, area, pmax, e_star):
+    """The printed-table variant against the paper's Hertz rows and against the exact solution.
+
+    The paper's rows are themselves off the exact solution (1.3–1.7 % in the axes, 3.1 % in
+    p_max at 625/300, computed by :func:`hertz_exact`), so the tabulated variant, which
+    follows the exact one within 0.3 %, is held to what it measures against the paper:
+    axes within 1.5 % (worst 1.44 %, 2b at 625/300), area and p_max within 2.9 % (worst
+    2.85 %, p_max at 625/300); 300/300 is a sphere and agrees to the paper's last digit.
     """
     A, B = 0.5 / (r1 * 1e-3), 0.5 / 0.3
     tab = hertz_tabulated(A, B, Q, e_star)
     exact = hertz_exact(A, B, Q, e_star)
-    assert 2e3 * tab.semi_axis_x == pytest.approx(ax2, rel=0.016)
-    assert 2e3 * tab.semi_axis_y == pytest.approx(ay2, rel=0.016)
-    assert tab.p_max / 1e6 == pytest.approx(pmax, rel=0.032)
+    assert 2e3 * tab.semi_axis_x == pytest.approx(ax2, rel=0.015)
+    assert 2e3 * tab.semi_axis_y == pytest.approx(ay2, rel=0.015)
+    assert tab.area * 1e6 == pytest.approx(area, rel=0.029)
+    assert tab.p_max / 1e6 == pytest.approx(pmax, rel=0.029)
+    if r1 == 300:
+        assert tab.p_max / 1e6 == pytest.approx(pmax, abs=0.05)
+    # Against exact: the classical table's own accuracy above 30° (CLASSICAL_TABLE docstring).
     assert tab.semi_axis_x == pytest.approx(exact.semi_axis_x, rel=3e-3)
     assert tab.p_max == pytest.approx(exact.p_max, rel=3e-3)
 
