@@ -62,8 +62,10 @@ def test_grid_matches_hertz(name, rx, ry, parity, e_star, taichi_cpu):
     assert f.deformed_gap[~f.contact].min() > -1e-6 * gap_scale
     assert np.abs(f.deformed_gap[f.contact]).max() < 1e-5 * gap_scale
     assert abs(s.centroid[0]) < f.cell[0] and abs(s.centroid[1]) < f.cell[1]
-    b_over_a = minor / max(hz.semi_axis_x, hz.semi_axis_y)
-    assert b_over_a <= 1.0
+    # The patch's shape, not only its size: the grid's b/a against Hertz's (Johnson eq. 4.27).
+    grid_ratio = min(s.semi_axis_x, s.semi_axis_y) / max(s.semi_axis_x, s.semi_axis_y)
+    # (extents are whole cells and the minor axis spans 44–45 of them: 1/44 = 2.3 %)
+    assert abs(rel(grid_ratio, minor / max(hz.semi_axis_x, hz.semi_axis_y))) < 0.03
 
 
 def test_ellipse_cases_span_b_over_a_down_to_0_2(e_star):

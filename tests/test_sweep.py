@@ -143,7 +143,8 @@ def test_run_case_grid_matches_hertz_and_stores_the_field(e_star):
 def test_a_failing_case_is_recorded_not_raised():
     unconverged = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=40, max_iterations=2)))
     (row,) = unconverged.rows
-    assert row["status"] == "not_converged" and "2" in row["error"]
+    # The solver's message names the iteration limit it stopped at (GridSpec max_iterations=2).
+    assert row["status"] == "not_converged" and "after 2 iterations" in row["error"] and "limit 2" in row["error"]
     assert row["iterations"] == 2 and row["converged"] is False
     unknown = run_case(Case(method="no-such-method", load=1e5, rx=0.3, ry=0.3))
     assert unknown.rows[0]["status"] == "invalid" and "no-such-method" in unknown.rows[0]["error"]
