@@ -40,14 +40,20 @@ class BareQuadratic:
 
 @pytest.mark.parametrize("radii", RADII, ids=str)
 def test_kpec_is_exact_for_ellipses(radii, e_star):
+    """KPEC reproduces Hertz's ellipsoid for a quadratic gap (module docstring); against exact
+    Hertz (Johnson 1985, §4.2) only the strip quadrature remains: p_max and the semi-axes
+    within 0.01 % (measured ≤ 6.7e-5), the approach within 0.015 % (≤ 1.03e-4, at 300/1500),
+    area within 0.1 % (measured 0.06 %, the midpoint rule over 61 strips)."""
     gap = QuadraticGap(*radii)
     exact = hertz_exact(*gap.curvatures, Q, e_star)
-    s = solve_kpec(gap, e_star, Q).summary
-    assert s.p_max == pytest.approx(exact.p_max, rel=1e-3)
-    assert s.approach == pytest.approx(exact.approach, rel=1e-3)
-    assert s.semi_axis_x == pytest.approx(exact.semi_axis_x, rel=1e-3)
-    assert s.semi_axis_y == pytest.approx(exact.semi_axis_y, rel=1e-3)
-    assert s.area == pytest.approx(exact.area, rel=2e-3)  # midpoint rule over 61 strips
+    res = solve_kpec(gap, e_star, Q)
+    s = res.summary
+    assert s.p_max == pytest.approx(exact.p_max, rel=1e-4)
+    assert s.approach == pytest.approx(exact.approach, rel=1.5e-4)
+    assert s.semi_axis_x == pytest.approx(exact.semi_axis_x, rel=1e-4)
+    assert s.semi_axis_y == pytest.approx(exact.semi_axis_y, rel=1e-4)
+    assert s.area == pytest.approx(exact.area, rel=1e-3)
+    assert res.convergence.measure == "load error" and res.convergence.residual < 1e-10
 
 
 def test_kpec_factors():
@@ -60,14 +66,35 @@ def test_kpec_factors():
     assert pen.eps_x > 0.5 > pen.eps_y
 
 
-@pytest.mark.parametrize("radii", RADII[:3], ids=str)
-def test_kp_deviates_from_hertz_as_known(radii, e_star):
-    """ε = 0.55 > ½ over-sizes the patch: area high and p_max low by 5–10 % on Hertz bodies."""
+def test_kp_on_a_sphere_matches_its_closed_form(e_star):
+    """KP on a sphere (radius R against a plane) in closed form: the patch is the circle of
+    the reduced interpenetration, a² = 2R·εδ, the pressure Hertz-shaped, and the centre
+    displacement π p0 a/(2E*) = δ (of the Hertz pressure, Johnson 1985, §3.9) with
+    Q = (2/3)π a² p0 give a³ = 2ε·a_H³. So a/a_H = (2ε)^(1/3), area (2ε)^(2/3),
+    p_max (2ε)^(−2/3), δ/δ_H = (2ε)^(−1/3); for ε = 0.55: +3.23 %, +6.56 %, −6.16 %, −3.13 %.
+    Held to the strip quadrature's accuracy (61 strips: 0.1 % in area, as KPEC)."""
+    gap = QuadraticGap(0.3, 0.3)
+    exact = hertz_exact(*gap.curvatures, Q, e_star)
+    s = solve_kp(gap, e_star, Q).summary
+    k = 2 * 0.55
+    assert s.semi_axis_x == pytest.approx(exact.semi_axis_x * k ** (1 / 3), rel=1e-4)
+    assert s.p_max == pytest.approx(exact.p_max * k ** (-2 / 3), rel=1e-4)
+    assert s.approach == pytest.approx(exact.approach * k ** (-1 / 3), rel=1.5e-4)
+    assert s.area == pytest.approx(exact.area * k ** (2 / 3), rel=1e-3)
+    assert s.normal_force == pytest.approx(Q, rel=1e-9)
+
+
+@pytest.mark.parametrize("radii", RADII[1:3], ids=str)
+def test_kp_deviates_more_on_elongated_ellipses(radii, e_star):
+    """On ellipses KP's single ε = 0.55 fits worse than on the sphere (above): the area is
+    larger and p_max lower than the sphere's closed-form ratios (2ε)^(±2/3) (measured at
+    460/300 and 625/300: area +7.0/+7.6 %, p_max −6.5/−7.0 %, against +6.56/−6.16 %)."""
     gap = QuadraticGap(*radii)
     exact = hertz_exact(*gap.curvatures, Q, e_star)
     s = solve_kp(gap, e_star, Q).summary
-    assert 1.04 < s.area / exact.area < 1.10
-    assert 0.90 < s.p_max / exact.p_max < 0.96
+    k = 2 * 0.55
+    assert s.area / exact.area > k ** (2 / 3) * (1 + 1e-3)
+    assert s.p_max / exact.p_max < k ** (-2 / 3) * (1 - 1e-3)
     assert s.normal_force == pytest.approx(Q, rel=1e-9)
 
 

@@ -115,16 +115,19 @@ def test_influence_derivatives_match_finite_differences():
 
 @pytest.mark.parametrize("radii", [(0.3, 0.3), (0.46, 0.3), (0.625, 0.3), (0.3, 0.9)], ids=str)
 def test_hertz_limit(radii, e_star):
-    """Within 0.1 % of exact Hertz in p_max and approach, 0.5 % in area and semi-axes
-    (the paper's own strip method is 12–15 % high in p_max for these bodies)."""
+    """Against exact Hertz (Johnson 1985, §4.2), 31 strips: p_max within 0.01 % and the
+    longitudinal semi-axis within 0.01 % (measured ≤ 7.8e-5), approach within 0.025 %
+    (≤ 1.8e-4), area within 0.25 % (0.10–0.23 % high), lateral semi-axis within 0.5 %
+    (0.32–0.44 % short: the end extrapolation of the outermost strips). The paper's own strip
+    method is 12.5–15.4 % high in p_max for the first three bodies (its Tab. 1)."""
     gap = QuadraticGap(*radii)
     exact = hertz_exact(*gap.curvatures, Q, e_star)
     res = solve_strip(gap, e_star, Q)
     s = res.summary
-    assert s.p_max == pytest.approx(exact.p_max, rel=1e-3)
-    assert s.approach == pytest.approx(exact.approach, rel=1e-3)
-    assert s.area == pytest.approx(exact.area, rel=5e-3)
-    assert s.semi_axis_x == pytest.approx(exact.semi_axis_x, rel=5e-3)
+    assert s.p_max == pytest.approx(exact.p_max, rel=1e-4)
+    assert s.semi_axis_x == pytest.approx(exact.semi_axis_x, rel=1e-4)
+    assert s.approach == pytest.approx(exact.approach, rel=2.5e-4)
+    assert s.area == pytest.approx(exact.area, rel=2.5e-3)
     assert s.semi_axis_y == pytest.approx(exact.semi_axis_y, rel=5e-3)
     assert res.convergence.converged
     assert res.strips == 31
@@ -220,7 +223,10 @@ def test_registered_and_record(e_star):
     problem = NormalProblem(gap=gap, e_star=e_star, load=Q, curvatures=gap.curvatures)
     rec = result_record(solve(problem, "strip", strips=21))
     assert rec["method"] == "strip" and rec["strips"] == 21
-    assert rec["p_max_MPa"] == pytest.approx(1225.7, rel=2e-3)
+    assert rec["residual_measure"] == "collocation residual" and rec["residual"] < 1e-8
+    # Exact Hertz p_max for these bodies (1225.7 MPa; Johnson eq. 4.28): 21 strips are within 1e-4.
+    exact = hertz_exact(*gap.curvatures, Q, e_star)
+    assert rec["p_max_MPa"] == pytest.approx(exact.p_max / 1e6, rel=1e-4)
 
 
 @pytest.mark.parametrize("strips", [0, 2, -5, 2.5, True])
