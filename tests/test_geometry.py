@@ -193,3 +193,22 @@ def test_wheel_roll_moves_the_contact_on_circles():
     assert p.contact_angle == pytest.approx(theta / 2, rel=1e-3)
     assert p.y_track == pytest.approx(-0.15 * math.sin(theta), rel=1e-3)
     assert p.wheel_radius == pytest.approx(0.3) and p.rail_radius == pytest.approx(0.3)
+
+
+def test_gaps_provide_the_gap_protocols():
+    """Solvers are typed against tcontact.gaps.Gap; the gaps geometry builds provide all three
+    protocols, and the curvatures they state are those of the contact point."""
+    from tcontact.gaps import ApproachGap, CurvedGap, Gap, QuadraticGap, gap_curvatures
+    from tcontact.geometry.gap import build_gap
+
+    search = contact_search(s1002(), uic60(), Installation(shift=3 * MM))
+    wheel_rail = build_gap(search, search.contact)
+    for gap in (wheel_rail, QuadraticGap(0.46, 0.3)):
+        assert isinstance(gap, Gap) and isinstance(gap, ApproachGap) and isinstance(gap, CurvedGap)
+    assert gap_curvatures(wheel_rail) == search.contact.curvatures
+    assert gap_curvatures(QuadraticGap(0.46, 0.3)) == pytest.approx((0.5 / 0.46, 0.5 / 0.3))
+
+    def bare(x, y):
+        return x * x + y * y
+
+    assert not isinstance(bare, Gap) and gap_curvatures(bare) is None

@@ -10,7 +10,7 @@ File conventions and what the readers do with them:
   comment lines, an optional header row. A header ``y_mm,z_mm`` or ``y_m,z_m`` fixes the
   unit; without one the ``unit`` argument does (default mm). z is positive downwards
   unless ``z_up=True``; ``mirror_y=True`` flips y. This is the format of
-  ``shared/reference/data/s1002.csv`` and ``uic60.csv``.
+  ``tests/data/s1002.csv`` and ``uic60.csv``.
 - **SIMPACK** (``read_simpack``): the ``header`` block gives the type (0 rail, 1 wheel),
   the ``spline`` block the processing SIMPACK applies to the stored points, in its order:
   units factor ``units.len.f`` (file length per m), ``shift.y/z``, ``rotate`` (about x,

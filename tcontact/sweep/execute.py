@@ -121,7 +121,7 @@ def _worker_environment(workers: int):
 
     Each of ``workers`` processes gets cores/workers Taichi CPU threads
     (``TI_CPU_MAX_NUM_THREADS``, read by ``ti.init``) and one BLAS thread (many BLAS threads
-    cost a flat wake-up per call on small vectors, see DESIGN.md §4). Existing settings win.
+    cost a flat wake-up per call on small vectors). Existing settings win.
     """
     wanted = {
         "TI_CPU_MAX_NUM_THREADS": str(_threads_per_worker(workers)),
