@@ -17,6 +17,7 @@ import pytest
 from tcontact.errors import InvalidInputError
 from tcontact.normal.hertz import hertz_exact
 from tcontact.sweep import Case, GridSpec, StudyStore, parse_values, run_case, run_study, study_from_mapping
+from tcontact.sweep.folder import StudyFolderError
 from tcontact.sweep.store import atomic_write_bytes
 from tcontact.sweep.study import load_study
 from tcontact.units import parse_force, parse_length
@@ -155,16 +156,17 @@ def test_a_failing_case_is_recorded_not_raised():
 
 def test_atomic_write_never_leaves_a_partial_file(tmp_path, monkeypatch):
     target = tmp_path / "cases" / "abc.json"
-    atomic_write_bytes(target, b"old")
+    old = b'[{"case_id": "abc", "method": "hertz", "status": "ok"}]'
+    atomic_write_bytes(target, old)
 
     def crash(src, dst):
-        raise OSError("disk gone")
+        raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(os, "replace", crash)
-    with pytest.raises(OSError):
+    with pytest.raises(StudyFolderError, match="abc.json: No space left on device"):
         atomic_write_bytes(target, b"new content")
     monkeypatch.undo()
-    assert target.read_bytes() == b"old"
+    assert target.read_bytes() == old
     assert sorted(p.name for p in target.parent.iterdir()) == ["abc.json"]
     # A leftover temporary file (a crash between write and rename) is not a result.
     (target.parent / ".tmp-xyz.json").write_bytes(b"half")
@@ -180,7 +182,10 @@ def test_resume_computes_only_missing_cases_and_failures_do_not_stop(tmp_path):
 
     seen = []
     # Same cases as `small` only where the grid settings match: hertz cases of rx=300 are shared.
-    second = run_study(full, tmp_path, executor="inline", progress=False, on_case=lambda r: seen.append(r.case_id))
+    # Another study into the same folder must say so (overwrite); its stored cases are reused.
+    with pytest.warns(UserWarning, match="results.previous.parquet"):
+        second = run_study(full, tmp_path, executor="inline", progress=False, overwrite=True,
+                           on_case=lambda r: seen.append(r.case_id))
     shared = {c.case_id for c in small.cases()} & {c.case_id for c in full.cases()}
     assert len(shared) == 2  # hertz at 60 and 100 kN (independent of grid settings)
     assert second.skipped == 2 and len(second.computed) == len(full.cases()) - 2

@@ -54,6 +54,11 @@ def add_parser(subparsers) -> None:
     o.add_argument("--csv", action="store_true", default=None, help="also write results.csv")
     o.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
     o.add_argument("--quiet", action="store_true", help="no progress bar")
+    o.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="reuse an --out folder that holds another study (its old table is kept as results.previous.parquet)",
+    )
     e = p.add_argument_group("execution (default: a local pool of one process per core)")
     ex = e.add_mutually_exclusive_group()
     ex.add_argument("--processes", type=int, help="size of the local process pool")
@@ -130,6 +135,7 @@ def run(args: argparse.Namespace) -> int:
             chunk=args.chunk,
             progress=not args.quiet,
             recording=recording,
+            overwrite=args.overwrite,
         )
     done = report.skipped + len(report.computed)
     print(

@@ -161,8 +161,24 @@ def _sigint_ignored():
         signal.signal(signal.SIGINT, old)
 
 
+#: How often a pool worker checks that its parent (the sweep driver) still runs [s].
+PARENT_POLL_S = 0.5
+
+
+def _exit_with_parent(parent: int) -> None:
+    """Exit this worker once the driver is gone (a SIGKILLed driver cannot stop its pool).
+
+    The worker is then reparented, so its parent pid changes; polling it is portable and
+    needs no platform call (PR_SET_PDEATHSIG is Linux-only).
+    """
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_S)
+    os._exit(1)
+
+
 def _init_local_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     from .cases import prepare_worker
 
     prepare_worker()
@@ -367,6 +383,7 @@ def run_study(
     on_case: Callable[[CaseResult], None] | None = None,
     write_outputs: bool = True,
     recording=None,
+    overwrite: bool = False,
 ) -> StudyReport:
     """Run ``study`` into ``out_dir``, skipping stored cases; see the module doc.
 
@@ -383,6 +400,8 @@ def run_study(
         write_outputs: write results.parquet/csv, plots and the recording at the end.
         recording: a ``rerun.RecordingStream`` owned by the caller: the study is logged to
             it at the end (see :mod:`tcontact.sweep.recording`); None logs nothing.
+        overwrite: reuse a folder that holds another study (its old table is kept as
+            results.previous.parquet); without it such a folder is refused.
 
     Returns:
         A :class:`StudyReport`. Ctrl-C does not raise: the report says ``interrupted``.
@@ -391,11 +410,22 @@ def run_study(
     if chunk is not None and chunk < 1:
         raise InvalidInputError(f"chunk = {chunk} must be >= 1 case")
     store = StudyStore(out_dir)
-    store.write_study(study.definition())
+    with store.run(study.definition(), overwrite=overwrite):
+        return _run_in_store(
+            store, study, executor=executor, processes=processes, scheduler=scheduler, workers=workers,
+            chunk=chunk, progress=progress, on_case=on_case, write_outputs=write_outputs, recording=recording,
+            start=start,
+        )
+
+
+def _run_in_store(store: StudyStore, study: Study, *, executor, processes, scheduler, workers, chunk, progress,
+                  on_case, write_outputs, recording, start) -> StudyReport:
+    out_dir = store.root
     cases = list({c.case_id: c for c in study.cases()}.values())
     ids = [c.case_id for c in cases]
     done = store.done_ids()
     pending = [c for c in cases if c.case_id not in done]
+    store.require_writable(len(pending))
     report = StudyReport(out_dir=Path(out_dir), total=len(cases), skipped=len(cases) - len(pending))
     # Threads for spawned workers are set from the local worker count; an external cluster's
     # workers keep their own environment.

@@ -17,18 +17,32 @@ fields are stored before the rows, so a case counts as done only when both exist
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import io
 import json
 import math
 import os
 import tempfile
-from collections.abc import Iterable
+import warnings
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
 
 from .cases import CaseResult
+from .folder import (
+    FolderLock,
+    StudyFolderError,
+    StudyFolderWarning,
+    case_file_problem,
+    check_folder,
+    different_keys,
+    fields_file_problem,
+    is_writable,
+    read_definition,
+    set_aside,
+)
 
 #: Row columns and their Arrow types; rows may miss any of them (stored as null).
 COLUMNS: tuple[tuple[str, str], ...] = (
@@ -126,10 +140,17 @@ FILE_MODE = _file_mode()
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename."""
+    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename.
+
+    A file-system fault (no space, no permission, a file where a folder should be) raises
+    :class:`StudyFolderError` naming the path and the reason; the old file, if any, stays.
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=path.suffix, dir=path.parent)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=path.suffix, dir=path.parent)
+    except OSError as exc:
+        raise StudyFolderError(f"cannot write {path}: {exc.strerror or exc}") from exc
     try:
         os.fchmod(fd, FILE_MODE)
         with os.fdopen(fd, "wb") as fh:
@@ -138,11 +159,11 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
                 fh.flush()
                 os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
-        try:
+    except BaseException as exc:
+        with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        if isinstance(exc, OSError):
+            raise StudyFolderError(f"cannot write {path}: {exc.strerror or exc}") from exc
         raise
 
 
@@ -157,17 +178,73 @@ def parquet_bytes(table) -> bytes:
 class StudyStore:
     """The study folder: which cases are done, storing a finished case, the tables.
 
-    Only the driver process writes (workers return their results to it), so there is one
-    writer per folder.
+    Only the driver process writes (workers return their results to it), and only the run
+    that holds the folder's lock (:meth:`run`; see :mod:`tcontact.sweep.folder`). A folder
+    that cannot be written is opened read-only: a finished study is read back from it.
     """
 
     def __init__(self, root: str | os.PathLike):
         self.root = Path(root)
+        check_folder(self.root)
+        self.writable = is_writable(self.root)
         self.cases_dir = self.root / "cases"
         self.fields_dir = self.root / "fields"
         self.plots_dir = self.root / "plots"
-        for d in (self.root, self.cases_dir, self.fields_dir):
-            d.mkdir(parents=True, exist_ok=True)
+        if self.writable:
+            for d in (self.root, self.cases_dir, self.fields_dir):
+                try:
+                    d.mkdir(parents=True, exist_ok=True)
+                except OSError as exc:
+                    raise StudyFolderError(f"cannot make the study folder {d}: {exc.strerror or exc}") from exc
+
+    @contextlib.contextmanager
+    def run(self, definition: dict, overwrite: bool = False) -> Iterator[StudyStore]:
+        """Own the folder for one run of the study ``definition``; see the module doc.
+
+        Refuses (:class:`StudyFolderError`) a folder that holds another study unless
+        ``overwrite``, and a folder another live run holds.
+        """
+        definition = json.loads(json.dumps(definition))
+        stored = read_definition(self.root / "study.json")
+        if stored is not None and stored != definition:
+            keys = ", ".join(different_keys(stored, definition))
+            if not self.writable:
+                raise StudyFolderError(
+                    f"the study folder {self.root} is read-only and holds another study (different {keys}): "
+                    "give another --out"
+                )
+            if not overwrite:
+                raise StudyFolderError(
+                    f"{self.root} holds another study (different {keys}): its results table would be "
+                    "replaced; pass --overwrite to replace it (the old table is kept as "
+                    "results.previous.parquet) or give another --out"
+                )
+            previous = self.root / "results.parquet"
+            if previous.is_file():
+                os.replace(previous, self.root / "results.previous.parquet")
+            warnings.warn(
+                f"{self.root} held another study (different {keys}): its results table is kept as "
+                "results.previous.parquet and replaced by this study's",
+                StudyFolderWarning,
+                stacklevel=3,
+            )
+        lock = FolderLock(self.root)
+        if self.writable:
+            lock.acquire()
+        try:
+            if self.writable and stored != definition:
+                self.write_study(definition)
+            yield self
+        finally:
+            lock.release()
+
+    def require_writable(self, pending: int) -> None:
+        """Refuse to compute ``pending`` cases into a read-only folder."""
+        if pending and not self.writable:
+            raise StudyFolderError(
+                f"the study folder {self.root} is read-only and {pending} case(s) are not stored yet: "
+                "make it writable or give another --out"
+            )
 
     def case_path(self, case_id: str) -> Path:
         return self.cases_dir / f"{case_id}.json"
@@ -176,8 +253,27 @@ class StudyStore:
         return self.fields_dir / f"{case_id}.npz"
 
     def done_ids(self) -> set[str]:
-        """Ids of the cases stored completely (temporary files are not results)."""
-        return {p.stem for p in self.cases_dir.glob("*.json") if not p.name.startswith(".")}
+        """Ids of the cases stored completely and readable.
+
+        Temporary files are not results; a damaged case or fields file is set aside (with a
+        notice) so that its case runs again (:mod:`tcontact.sweep.folder`).
+        """
+        done = set()
+        for path in sorted(self.cases_dir.glob("*.json")):
+            if path.name.startswith("."):
+                continue
+            problem = case_file_problem(path)
+            fields = self.field_path(path.stem)
+            if problem is None and fields.exists():
+                problem_fields = fields_file_problem(fields)
+                if problem_fields is not None:
+                    set_aside(fields, problem_fields, self.writable)
+                    problem = "its fields file was damaged"
+            if problem is not None:
+                set_aside(path, problem, self.writable)
+                continue
+            done.add(path.stem)
+        return done
 
     def is_done(self, case_id: str) -> bool:
         return self.case_path(case_id).is_file()
@@ -216,6 +312,8 @@ class StudyStore:
         import pyarrow.csv as pacsv
 
         table = self.read_rows(case_ids)
+        if not self.writable:
+            return table  # a finished study in a read-only folder: read back, nothing rewritten
         atomic_write_bytes(self.root / "results.parquet", parquet_bytes(table))
         if csv:
             sink = io.BytesIO()
