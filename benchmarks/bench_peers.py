@@ -122,6 +122,49 @@ def _fmt(v: float, spec: str, suffix: str = "") -> str:
     return format(v, spec) + suffix if np.isfinite(v) else "–"
 
 
+def _compare_one(case: str, n: int, methods: list[str], args: argparse.Namespace, disagreements: list[str]) -> dict:
+    """Solve one problem with every method, print its rows; return time ratios, append disagreements."""
+    rx, ry = peers.CASES[case]
+    problem = peers.hertz_problem(rx, ry, n)
+    hz = hertz_exact(*problem.gap.curvatures, problem.load, problem.e_star)
+    records = {m: run_one(m, case, n, args) for m in methods}
+    ref_name = "tcontact" if "error" not in records.get("tcontact", {"error": 1}) else None
+    ref = None
+    if ref_name:
+        rec = records[ref_name]
+        ref = peers.Solution(ref_name, rec["pressure"], rec["iterations"], rec["converged"])
+    t_ref = min(records[ref_name]["times_s"]) if ref_name else float("nan")
+    row_ratios: dict[str, float] = {}
+    for m in methods:
+        rec = records[m]
+        head = [case, n, f"{problem.shape[1]}×{problem.shape[0]}", m]
+        if "error" in rec:
+            print("| " + " | ".join(str(v) for v in head + [f"failed: {rec['error']}"] + ["–"] * 10) + " |",
+                  flush=True)
+            continue
+        sol = peers.Solution(m, rec["pressure"], rec["iterations"], rec["converged"])
+        t = min(rec["times_s"])
+        ratio = t / t_ref
+        row_ratios[m] = ratio
+        agree = peers.agreement(sol, ref) if ref is not None else {"p_max": np.nan, "area": np.nan,
+                                                                 "field": np.nan}
+        ok_area = abs(agree["area"]) * ref.contact_cells() <= max(1.0, AGREEMENT * ref.contact_cells()) \
+            if ref is not None else True
+        if ref is not None and (abs(agree["p_max"]) > AGREEMENT or not ok_area):
+            disagreements.append(f"{case} N={n} {m}: Δp_max {agree['p_max']:+.2e}, Δarea {agree['area']:+.2e}")
+        its = f"{sol.iterations}" + ("" if sol.converged else " (not converged)")
+        row = head + [
+            f"{t:.3f}", f"{rec['cpu_times_s'][int(np.argmin(rec['times_s']))]:.3f}", its,
+            f"{sol.p_max() / hz.p_max - 1:+.2e}",
+            f"{sol.contact_cells() * problem.cell_area / hz.area - 1:+.2e}",
+            f"{rec['rss_peak_MiB']:.0f}", f"{rec['rss_peak_MiB'] - rec['rss_before_MiB']:.0f}",
+            _fmt(ratio, ".2f", "×"), _fmt(agree["p_max"], "+.1e"), _fmt(agree["area"], "+.1e"),
+            _fmt(agree["field"], ".1e"),
+        ]
+        print("| " + " | ".join(str(v) for v in row) + " |", flush=True)
+    return row_ratios
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="256,512,1024", help="cells N along the longer side, comma-separated")
@@ -162,45 +205,8 @@ def main() -> None:
     ratios: list[tuple[str, int, dict[str, float]]] = []
     disagreements: list[str] = []
     for case in cases:
-        rx, ry = peers.CASES[case]
         for n in sizes:
-            problem = peers.hertz_problem(rx, ry, n)
-            hz = hertz_exact(*problem.gap.curvatures, problem.load, problem.e_star)
-            records = {m: run_one(m, case, n, args) for m in methods}
-            ref_name = "tcontact" if "error" not in records.get("tcontact", {"error": 1}) else None
-            ref = None
-            if ref_name:
-                rec = records[ref_name]
-                ref = peers.Solution(ref_name, rec["pressure"], rec["iterations"], rec["converged"])
-            t_ref = min(records[ref_name]["times_s"]) if ref_name else float("nan")
-            row_ratios: dict[str, float] = {}
-            for m in methods:
-                rec = records[m]
-                head = [case, n, f"{problem.shape[1]}×{problem.shape[0]}", m]
-                if "error" in rec:
-                    print("| " + " | ".join(str(v) for v in head + [f"failed: {rec['error']}"] + ["–"] * 10) + " |",
-                          flush=True)
-                    continue
-                sol = peers.Solution(m, rec["pressure"], rec["iterations"], rec["converged"])
-                t = min(rec["times_s"])
-                ratio = t / t_ref
-                row_ratios[m] = ratio
-                agree = peers.agreement(sol, ref) if ref is not None else {"p_max": np.nan, "area": np.nan,
-                                                                         "field": np.nan}
-                ok_area = abs(agree["area"]) * ref.contact_cells() <= max(1.0, AGREEMENT * ref.contact_cells()) \
-                    if ref is not None else True
-                if ref is not None and (abs(agree["p_max"]) > AGREEMENT or not ok_area):
-                    disagreements.append(f"{case} N={n} {m}: Δp_max {agree['p_max']:+.2e}, Δarea {agree['area']:+.2e}")
-                its = f"{sol.iterations}" + ("" if sol.converged else " (not converged)")
-                row = head + [
-                    f"{t:.3f}", f"{rec['cpu_times_s'][int(np.argmin(rec['times_s']))]:.3f}", its, f"{sol.p_max() / hz.p_max - 1:+.2e}",
-                    f"{sol.contact_cells() * problem.cell_area / hz.area - 1:+.2e}",
-                    f"{rec['rss_peak_MiB']:.0f}", f"{rec['rss_peak_MiB'] - rec['rss_before_MiB']:.0f}",
-                    _fmt(ratio, ".2f", "×"), _fmt(agree["p_max"], "+.1e"), _fmt(agree["area"], "+.1e"),
-                    _fmt(agree["field"], ".1e"),
-                ]
-                print("| " + " | ".join(str(v) for v in row) + " |", flush=True)
-            ratios.append((case, n, row_ratios))
+            ratios.append((case, n, _compare_one(case, n, methods, args, disagreements)))
 
     others = [m for m in methods if m != "tcontact"]
     if "tcontact" in methods and others:

@@ -3,6 +3,10 @@
 import numpy as np
 import numpy_twins as twin
 import pytest
+from tcontact.kernels import projection
+from tcontact.kernels.convolution import crop_from_padded, love_kernel_wrapped, multiply_spectrum
+
+from tcontact.halfspace.transforms import padded_shape
 
 SHAPES = [(5, 7), (8, 8), (1, 13)]
 
@@ -26,55 +30,45 @@ def partial_for(shape):
 
 
 def test_gap_and_mean(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     g = np.empty_like(f["u"])
     part = partial_for(g.shape)
-    kp.gap_and_mean(f["u"], f["h"], f["p"], g, 0.25, part)
+    projection.gap_and_mean(f["u"], f["h"], f["p"], g, 0.25, part)
     g_ref, sums = twin.gap_and_mean(f["u"], f["h"], f["p"], 0.25)
     np.testing.assert_allclose(g, g_ref, rtol=0, atol=1e-15)
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13)
 
 
 def test_shift_and_norm(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     g = f["g"].copy()
     part = partial_for(g.shape)
-    kp.shift_and_norm(g, f["p"], 0.3, part)
+    projection.shift_and_norm(g, f["p"], 0.3, part)
     g_ref, sums = twin.shift_and_norm(f["g"], f["p"], 0.3)
     np.testing.assert_allclose(g, g_ref, atol=1e-15)
     np.testing.assert_allclose(part[:, 0].sum(), sums[0], rtol=1e-13)
 
 
 def test_update_direction(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     t = f["t"].copy()
-    kp.update_direction(f["g"], f["p"], t, 0.7)
+    projection.update_direction(f["g"], f["p"], t, 0.7)
     np.testing.assert_allclose(t, twin.update_direction(f["g"], f["p"], f["t"], 0.7), atol=1e-15)
 
 
 def test_step_dots(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     part = partial_for(f["r"].shape)
-    kp.step_dots(f["r"], f["t"], f["g"], f["p"], part)
+    projection.step_dots(f["r"], f["t"], f["g"], f["p"], part)
     np.testing.assert_allclose(part.sum(axis=0), twin.step_dots(f["r"], f["t"], f["g"], f["p"]), rtol=1e-12, atol=1e-14)
 
 
 def test_update_pressure(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     p = f["p"].copy()
     p_old = np.empty_like(p)
     part = partial_for(p.shape)
-    kp.update_pressure(p, p_old, f["g"], f["t"], 0.4, part)
+    projection.update_pressure(p, p_old, f["g"], f["t"], 0.4, part)
     new, old, sums = twin.update_pressure(f["p"], f["g"], f["t"], 0.4)
     np.testing.assert_allclose(p, new, atol=1e-15)
     np.testing.assert_array_equal(p_old, old)
@@ -83,29 +77,23 @@ def test_update_pressure(fields):
 
 
 def test_update_displacement(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     u = f["u"].copy()
-    kp.update_displacement(u, f["r"], 0.3, 1.7)
+    projection.update_displacement(u, f["r"], 0.3, 1.7)
     np.testing.assert_allclose(u, twin.update_displacement(f["u"], f["r"], 0.3, 1.7), rtol=1e-14, atol=1e-15)
 
 
 def test_rescale_and_change(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     p = f["p"].copy()
     part = partial_for(p.shape)
-    kp.rescale_and_change(p, f["h"], 1.5, part)
+    projection.rescale_and_change(p, f["h"], 1.5, part)
     q, sums = twin.rescale_and_change(f["p"], f["h"], 1.5)
     np.testing.assert_allclose(p, q, atol=1e-15)
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13)
 
 
 def test_multiply_spectrum(taichi_cpu):
-    from tcontact.kernels.convolution import multiply_spectrum
-
     rng = np.random.default_rng(3)
     spec = rng.normal(size=(6, 5)) + 1j * rng.normal(size=(6, 5))
     khat = rng.normal(size=(6, 5))
@@ -115,8 +103,6 @@ def test_multiply_spectrum(taichi_cpu):
 
 
 def test_crop_from_padded(taichi_cpu):
-    from tcontact.kernels.convolution import crop_from_padded
-
     rng = np.random.default_rng(4)
     big = rng.normal(size=(5, 12))
     dst = np.empty((5, 7))
@@ -126,10 +112,6 @@ def test_crop_from_padded(taichi_cpu):
 
 @pytest.mark.parametrize("ny, nx, dx, dy", [(4, 5, 1.0, 1.0), (3, 6, 0.5, 2.0), (7, 7, 1e-4, 1e-4)])
 def test_love_kernel_wrapped(ny, nx, dx, dy, taichi_cpu):
-    from tcontact.kernels.convolution import love_kernel_wrapped
-
-    from tcontact.halfspace.transforms import padded_shape
-
     shape = padded_shape(ny, nx)
     out = np.empty(shape)
     love_kernel_wrapped(out, dx, dy)
@@ -138,30 +120,24 @@ def test_love_kernel_wrapped(ny, nx, dx, dy, taichi_cpu):
 
 
 def test_masked_copy(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     out = np.full_like(f["g"], np.nan)
-    kp.masked_copy(f["g"], f["p"], out)
+    projection.masked_copy(f["g"], f["p"], out)
     np.testing.assert_array_equal(out, twin.masked_copy(f["g"], f["p"]))
 
 
 def test_contact_sum(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     part = partial_for(f["g"].shape)
-    kp.contact_sum(f["g"], f["p"], part)
+    projection.contact_sum(f["g"], f["p"], part)
     np.testing.assert_allclose(part[:, 0].sum(), twin.contact_sum(f["g"], f["p"])[0], rtol=1e-13, atol=1e-15)
 
 
 def test_center_on_contact(fields):
-    from tcontact.kernels import projection as kp
-
     f = fields
     z = f["r"].copy()
     part = partial_for(z.shape)
-    kp.center_on_contact(z, f["p"], 0.2, f["g"], part)
+    projection.center_on_contact(z, f["p"], 0.2, f["g"], part)
     ref, sums = twin.center_on_contact(f["r"], f["p"], 0.2, f["g"])
     np.testing.assert_allclose(z, ref, atol=1e-15)
     np.testing.assert_allclose(part[:, 0].sum(), sums[0], rtol=1e-12, atol=1e-14)

@@ -14,19 +14,18 @@ import numpy as np
 import scipy.fft
 
 from .. import backend
+from ..kernels.convolution import crop_from_padded, love_kernel_wrapped, multiply_spectrum
 from .transforms import RealTransform, ScipyPrunedFFT, padded_shape
 
 _KERNEL_CACHE: OrderedDict[tuple, np.ndarray] = OrderedDict()
 _KERNEL_CACHE_SIZE = 4
 
 
-def kernel_spectrum(ny: int, nx: int, dx: float, dy: float, transform: RealTransform) -> np.ndarray:
+def kernel_spectrum(ny: int, nx: int, dx: float, dy: float) -> np.ndarray:
     """Real spectrum of the wrapped Love kernel for an ny × nx grid of dx × dy cells [m].
 
     Shape (Ly, Lx//2 + 1), for unit pressure and unit E*. Cached for the last few grids.
     """
-    from ..kernels.convolution import love_kernel_wrapped
-
     shape = padded_shape(ny, nx)
     key = (ny, nx, float(dx), float(dy), shape)
     cached = _KERNEL_CACHE.get(key)
@@ -57,14 +56,12 @@ class DCFFTConvolution:
         self.ny, self.nx = int(ny), int(nx)
         self.transform = transform or ScipyPrunedFFT()
         self.padded_shape = padded_shape(self.ny, self.nx)
-        self.kernel_hat = kernel_spectrum(self.ny, self.nx, dx, dy, self.transform)
+        self.kernel_hat = kernel_spectrum(self.ny, self.nx, dx, dy)
         self.scale = 1.0 / float(e_star)
         self._inverse_hat: np.ndarray | None = None
 
     def apply(self, pressure: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """u [m], shape (ny, nx), for pressure [Pa] of shape (ny, nx); written into ``out``."""
-        from ..kernels.convolution import crop_from_padded, multiply_spectrum
-
         if pressure.shape != (self.ny, self.nx):
             raise ValueError(f"pressure has shape {pressure.shape}, the grid ({self.ny}, {self.nx})")
         result = np.empty((self.ny, self.nx)) if out is None else out
@@ -81,8 +78,6 @@ class DCFFTConvolution:
         2014, uses the same idea in CONTACT's NormCG). Spectral values below 1e-6 of the largest
         are clipped there, so the operator stays symmetric positive definite.
         """
-        from ..kernels.convolution import crop_from_padded, multiply_spectrum
-
         if self._inverse_hat is None:
             k = self.kernel_hat
             self._inverse_hat = 1.0 / np.maximum(k, 1e-6 * k.max())

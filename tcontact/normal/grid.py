@@ -2,9 +2,9 @@
 
 Boussinesq/Love influence coefficients (``tcontact.halfspace.influence``), non-periodic DC-FFT
 convolution (``tcontact.halfspace.convolution``) and the Polonsky–Keer constrained conjugate gradient
-(Wear 231, 1999) with pressure projection, re-entry of overlapping points and load rescaling.
-All element-wise and reduction work between the transforms runs in Taichi kernels
-(``tcontact.kernels.projection``).
+(Wear 231, 1999) with pressure projection, re-entry of overlapping points and load rescaling
+(``tcontact.normal.polonsky_keer``). This module chooses the grid, runs the multilevel start,
+enlarges the window while pressure reaches its edge, and checks the resolution.
 
 Arrays are indexed ``[iy, ix]`` (shape ``(ny, nx)``); cell centres x_i = x_min + (i + ½)dx.
 SI throughout: m, N, Pa.
@@ -15,10 +15,10 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.interpolate import RegularGridInterpolator
 
 from .. import backend
 from ..errors import (
@@ -30,10 +30,9 @@ from ..errors import (
 )
 from ..gaps import Window
 from ..halfspace.convolution import DCFFTConvolution
+from ..kernels import projection
 from ..results import ContactResult, Convergence, PressureField, summarize_field
-
-#: Progress callback: (iteration, relative change, contact cells, relative force error).
-IterationCallback = Callable[[int, float, int, float], None]
+from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 
 MAX_CELLS_PER_AXIS = 8192
 MAX_CELLS = 1 << 24
@@ -153,162 +152,23 @@ def cell_size(window: Window, settings: GridSettings) -> tuple[float, float]:
     return window.width / nx, window.height / ny
 
 
-@dataclass
-class _Iterate:
-    pressure: np.ndarray
-    gap: np.ndarray
-    approach: float
-    iterations: int
-    residual: float
-    converged: bool
-    residual_history: list
-    active_history: list
-    force_error_history: list
-
-
-def _polonsky_keer(
-    h: np.ndarray,
-    conv: DCFFTConvolution,
-    cell_area: float,
-    load: float | None,
-    approach: float | None,
-    e_star: float,
-    tol: float,
-    max_iter: int,
-    callback: IterationCallback | None,
-    precondition: bool = True,
-    p_init: np.ndarray | None = None,
-) -> _Iterate:
-    """Constrained CG on (ny, nx) fields: h [m] → pressure [Pa], deformed gap [m].
-
-    With ``precondition`` the search direction is built from z = P K⁻¹ P g (P: restriction
-    to the contact set and, under load control, removal of the mean, which keeps the load
-    constraint exact) instead of g; β = (z·g)/(z_old·g_old), τ = (g·t)/(t·Kt).
-    """
-    from ..kernels import projection as kp
-
-    shape = h.shape
-    n = h.size
-    load_control = load is not None
-    if p_init is not None and p_init.sum() > 0.0:
-        p = np.array(p_init, dtype=np.float64, order="C")
-        if load_control:
-            p *= load / (p.sum() * cell_area)
-    elif load_control:
-        p = np.full(shape, load / (n * cell_area))
-    else:
-        # Any positive start works; this one has the scale of a patch as large as the overlap.
-        overlap = np.clip(approach - h, 0.0, None)
-        size = math.sqrt(max(np.count_nonzero(overlap), 1) * cell_area)
-        p = overlap * e_star / size
-        if not p.any():
-            p.flat[np.argmin(h)] = e_star * approach / math.sqrt(cell_area)
-    p_old = np.empty(shape)
-    g = np.empty(shape)
-    t = np.zeros(shape)
-    u = np.empty(shape)
-    r = np.empty(shape)
-    z = np.empty(shape) if precondition else g
-    # Row partial sums (see kernels.projection); summed here in a fixed order.
-    partial = np.zeros((shape[0], 4))
-    offset = 0.0 if load_control else float(approach)
-
-    g_old = 1.0
-    conjugate = False
-    res_hist: list[float] = []
-    act_hist: list[int] = []
-    ferr_hist: list[float] = []
-    residual = math.inf
-    converged = False
-    iteration = 0
-    u_current = False  # whether u = K p already holds (updated in place, see below)
-    since_refresh = 0
-    for iteration in range(1, max_iter + 1):
-        if not u_current:
-            conv.apply(p, u)
-            since_refresh = 0
-        kp.gap_and_mean(u, h, p, g, offset, partial)
-        sum_g, n_contact = partial[:, :2].sum(axis=0)
-        if n_contact == 0.0:
-            break
-        shift = sum_g / n_contact if load_control else 0.0
-        kp.shift_and_norm(g, p, shift, partial)
-        g_norm = partial[:, 0].sum()
-        if precondition:
-            kp.masked_copy(g, p, r)
-            conv.apply_inverse(r, z)
-            kp.contact_sum(z, p, partial)
-            z_shift = partial[:, 0].sum() / n_contact if load_control else 0.0
-            kp.center_on_contact(z, p, z_shift, g, partial)
-            g_norm = partial[:, 0].sum()
-        beta = g_norm / g_old if conjugate else 0.0
-        kp.update_direction(z, p, t, beta)
-        g_old = g_norm
-        conv.apply(t, r)
-        kp.step_dots(r, t, g, p, partial)
-        sum_r, sum_rt, sum_t, sum_gt = partial.sum(axis=0)
-        denominator = sum_rt - (sum_r / n_contact) * sum_t if load_control else sum_rt
-        if not denominator > 0.0:
-            # t vanished on the contact set: the iterate is stationary.
-            converged = g_norm <= 0.0
-            residual = 0.0 if converged else residual
-            break
-        tau = sum_gt / denominator
-        kp.update_pressure(p, p_old, g, t, tau, partial)
-        sum_p, n_overlap, n_active, n_clipped = partial.sum(axis=0)
-        force = sum_p * cell_area
-        conjugate = n_overlap == 0.0
-        if force <= 0.0:
-            break
-        if load_control:
-            scale = load / force
-            force_error = (force - load) / load
-        else:
-            scale = 1.0
-            force_error = 0.0
-        kp.rescale_and_change(p, p_old, scale, partial)
-        # Where no point left or entered the set, p = scale·(p − τ t) exactly, so u follows
-        # from r = K t without a transform; a full u = K p every 8 iterations bounds round-off.
-        since_refresh += 1
-        u_current = n_clipped == 0.0 and n_overlap == 0.0 and since_refresh < 8
-        if u_current:
-            kp.update_displacement(u, r, tau, scale)
-        change, total = partial[:, :2].sum(axis=0)
-        residual = change / total if total > 0 else math.inf
-        res_hist.append(residual)
-        act_hist.append(int(n_active))
-        ferr_hist.append(force_error)
-        if callback is not None:
-            callback(iteration, residual, int(n_active), force_error)
-        if residual < tol:
-            converged = True
-            break
-    # Final deformed gap for the final pressure.
-    conv.apply(p, u)
-    kp.gap_and_mean(u, h, p, g, 0.0, partial)
-    sum_g, n_contact = partial[:, :2].sum(axis=0)
-    final_approach = float(approach) if not load_control else (sum_g / n_contact if n_contact else math.nan)
-    g -= final_approach
-    return _Iterate(p, g, final_approach, iteration, residual, converged, res_hist, act_hist, ferr_hist)
-
-
 _WARMED: set[str] = set()
 
 
-def _warm_up() -> None:
+def warm_up() -> None:
     """Compile (or load from the offline cache) every kernel once, so wall times exclude JIT."""
-    from scipy.interpolate import RegularGridInterpolator  # noqa: F401 (import cost, once)
-
-    from ..kernels import projection as kp
-
     arch = backend.ensure_initialized()
     if arch in _WARMED:
         return
     conv = DCFFTConvolution(4, 4, 1.0, 1.0, 1.0)
     h = np.linspace(0.0, 1.0, 16).reshape(4, 4)
-    _polonsky_keer(h, conv, 1.0, 1.0, None, 1.0, 1e-3, 2, None)
-    kp.update_displacement(h.copy(), h, 0.0, 1.0)  # only reached once the contact set is steady
+    solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2)
+    projection.update_displacement(h.copy(), h, 0.0, 1.0)  # only reached once the contact set is steady
     _WARMED.add(arch)
+
+
+#: The former private name, still imported by ``tcontact.sweep.cases``.
+_warm_up = warm_up
 
 
 def automatic_levels(window: Window, dx: float, dy: float, coarsest: int = 96, most: int = 3) -> int:
@@ -320,22 +180,8 @@ def automatic_levels(window: Window, dx: float, dy: float, coarsest: int = 96, m
     return levels
 
 
-def _solve_coarse(gap, e_star, load, approach, window, dx, dy, settings, arch) -> ContactResult | None:
-    """The coarse level of a multilevel start, or None where that grid would be too coarse."""
-    nx, ny = round(window.width / dx), round(window.height / dy)
-    if min(nx, ny) < 16:
-        return None
-    settings = replace(settings, cells=(nx, ny), cell=None)
-    try:
-        return solve_grid(gap, e_star, load=load, approach=approach, settings=settings, window=window, arch=arch)
-    except (InvalidInputError, DomainTooSmallError):
-        return None
-
-
 def interpolate_pressure(field: PressureField, grid: Grid) -> np.ndarray:
     """Bilinear interpolation of ``field`` [Pa] onto the cell centres of ``grid``, 0 outside; (ny, nx)."""
-    from scipy.interpolate import RegularGridInterpolator
-
     if field.x.size < 2 or field.y.size < 2:
         return np.zeros(grid.shape)
     interp = RegularGridInterpolator((field.y, field.x), field.pressure, bounds_error=False, fill_value=0.0)
@@ -345,6 +191,132 @@ def interpolate_pressure(field: PressureField, grid: Grid) -> np.ndarray:
 
 def _touches_edge(mask: np.ndarray) -> bool:
     return bool(mask[0, :].any() or mask[-1, :].any() or mask[:, 0].any() or mask[:, -1].any())
+
+
+def _checked_control(e_star: float, load: float | None, approach: float | None) -> tuple:
+    """(E* [Pa], load [N] or None, approach [m] or None), checked; exactly one control."""
+    e_star = require_finite_positive("contact modulus E*", e_star, "Pa")
+    if (load is None) == (approach is None):
+        raise InvalidInputError("give exactly one of load [N] or approach [m]")
+    if load is not None:
+        return e_star, require_finite_positive("normal load Q", load, "N"), None
+    return e_star, None, require_finite_positive("approach δ", approach, "m")
+
+
+def _multilevel_start(gap, e_star, load, approach, window, dx, dy, settings, levels, arch) -> PressureField | None:
+    """The pressure of a solve on cells of 2dx × 2dy (itself started recursively), or None.
+
+    None where that grid would have fewer than 16 cells a side or its solve fails: the fine
+    level then starts from its default.
+    """
+    nx, ny = round(window.width / (2 * dx)), round(window.height / (2 * dy))
+    if min(nx, ny) < 16:
+        return None
+    coarse_settings = replace(settings, cell=None, cells=(nx, ny), levels=levels - 1, allow_unconverged=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            coarse = solve_grid(
+                gap, e_star, load=load, approach=approach, settings=coarse_settings, window=window, arch=arch
+            )
+        except (InvalidInputError, DomainTooSmallError):
+            return None
+    return coarse.pressure
+
+
+def sample_gap(gap, grid: Grid) -> np.ndarray:
+    """The gap h [m] at the cell centres of ``grid``, C-contiguous (ny, nx); refuses non-finite values."""
+    h = np.broadcast_to(np.asarray(gap(grid.x[None, :], grid.y[:, None]), dtype=np.float64), grid.shape)
+    if not np.all(np.isfinite(h)):
+        bad = np.argwhere(~np.isfinite(h))[0]
+        raise InvalidInputError(
+            f"the gap is not finite at x = {grid.x[bad[1]] * 1e3:.4g} mm, "
+            f"y = {grid.y[bad[0]] * 1e3:.4g} mm: every gap value must be a finite length"
+        )
+    return np.array(h, dtype=np.float64, order="C")
+
+
+def _solve_enlarging(gap, e_star, load, approach, window, dx, dy, settings, callback, initial):
+    """Solve on ``window``, enlarging it while pressure reaches its edge; (grid, outcome, solve time [s])."""
+    for attempt in range(settings.max_enlargements + 1):
+        grid = make_grid(window, dx, dy)
+        h = sample_gap(gap, grid)
+        solve_start = time.perf_counter()
+        conv = DCFFTConvolution(grid.shape[0], grid.shape[1], grid.dx, grid.dy, e_star)
+        p_init = None if initial is None else interpolate_pressure(initial, grid)
+        state = solve_constrained(
+            h, conv, grid.dx * grid.dy, e_star, load=load, approach=approach, tol=settings.tolerance,
+            max_iter=settings.max_iterations, callback=callback,
+            precondition=settings.preconditioner == "fft", p_init=p_init,
+        )
+        solve_time = time.perf_counter() - solve_start
+        mask = state.pressure > 0.0
+        if not mask.any():
+            raise InvalidInputError(
+                f"no cell is in contact on the {grid.shape[1]} × {grid.shape[0]} grid: "
+                "the approach or load is too small for the cell size"
+            )
+        if not _touches_edge(mask):
+            return grid, state, solve_time
+        if attempt == settings.max_enlargements:
+            raise DomainTooSmallError(
+                f"pressure reaches the edge of the {window.width * 1e3:.4g} × "
+                f"{window.height * 1e3:.4g} mm domain after {attempt} enlargements: "
+                "give a larger window or check the gap"
+            )
+        window = window.scaled(settings.enlarge_factor)
+    raise AssertionError("unreachable: the loop returns or raises")
+
+
+def _check_resolution(summary, grid: Grid, settings: GridSettings) -> None:
+    """Refuse a patch under 3 cells across; warn under ``settings.min_cells_across``."""
+    across = min(2 * summary.semi_axis_x / grid.dx, 2 * summary.semi_axis_y / grid.dy)
+    if across < 3:
+        raise InvalidInputError(
+            f"the grid is too coarse for the patch: it spans {across:.1f} cells across "
+            f"(cell {grid.dx * 1e3:.4g} × {grid.dy * 1e3:.4g} mm); the rule is at least 3, "
+            f"and {settings.min_cells_across} for percent accuracy"
+        )
+    if across < settings.min_cells_across:
+        warnings.warn(
+            f"the patch spans only {across:.1f} cells across (cell {grid.dx * 1e3:.4g} mm); "
+            f"p_max and area errors of several percent are likely below "
+            f"{settings.min_cells_across} cells",
+            GridResolutionWarning,
+            stacklevel=4,
+        )
+
+
+def _result(grid: Grid, state: Outcome, settings: GridSettings, solve_time: float, start: float) -> ContactResult:
+    """The ContactResult of the final grid; raises NotConvergedError (or warns) when not converged."""
+    field = PressureField(x=grid.x, y=grid.y, pressure=state.pressure, contact=state.pressure > 0.0,
+                          deformed_gap=state.gap)
+    summary = summarize_field(field, state.approach)
+    _check_resolution(summary, grid, settings)
+    convergence = Convergence(
+        iterations=state.iterations,
+        residual=state.residual,
+        residual_history=np.asarray(state.residual_history),
+        converged=state.converged,
+        tolerance=settings.tolerance,
+        wall_time=solve_time,
+        active_history=np.asarray(state.active_history, dtype=np.int64),
+        force_error_history=np.asarray(state.force_error_history),
+    )
+    result = ContactResult(
+        method="grid", summary=summary, pressure=field, convergence=convergence,
+        wall_time=time.perf_counter() - start,
+    )
+    if not state.converged:
+        message = (
+            f"the grid solver did not converge: relative change {state.residual:.3g} after "
+            f"{state.iterations} iterations (tolerance {settings.tolerance:g}, limit "
+            f"{settings.max_iterations})"
+        )
+        if not settings.allow_unconverged:
+            raise NotConvergedError(message, result)
+        warnings.warn(message, RuntimeWarning, stacklevel=3)
+    return result
 
 
 def solve_grid(
@@ -387,15 +359,9 @@ def solve_grid(
             the partial result is attached.
     """
     settings = settings or GridSettings()
-    e_star = require_finite_positive("contact modulus E*", e_star, "Pa")
-    if (load is None) == (approach is None):
-        raise InvalidInputError("give exactly one of load [N] or approach [m]")
-    if load is not None:
-        load = require_finite_positive("normal load Q", load, "N")
-    else:
-        approach = require_finite_positive("approach δ", approach, "m")
+    e_star, load, approach = _checked_control(e_star, load, approach)
     backend.ensure_initialized(arch)
-    _warm_up()
+    warm_up()
     start = time.perf_counter()  # after the one-time kernel compilation: wall times exclude JIT
 
     if window is None:
@@ -405,95 +371,14 @@ def solve_grid(
     make_grid(window, dx, dy)  # refuses absurd cell counts before any level is solved
     levels = settings.levels if settings.levels is not None else automatic_levels(window, dx, dy)
     if initial is None and levels > 1:
-        coarse_settings = replace(
-            settings, cell=None, cells=None, levels=levels - 1, allow_unconverged=True
-        )
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            coarse = _solve_coarse(gap, e_star, load, approach, window, 2 * dx, 2 * dy, coarse_settings, arch)
-        initial = None if coarse is None else coarse.pressure
-    for attempt in range(settings.max_enlargements + 1):
-        grid = make_grid(window, dx, dy)
-        h2 = np.asarray(gap(grid.x[None, :], grid.y[:, None]), dtype=np.float64)
-        h2 = np.broadcast_to(h2, grid.shape)
-        if not np.all(np.isfinite(h2)):
-            bad = np.argwhere(~np.isfinite(h2))[0]
-            raise InvalidInputError(
-                f"the gap is not finite at x = {grid.x[bad[1]] * 1e3:.4g} mm, "
-                f"y = {grid.y[bad[0]] * 1e3:.4g} mm: every gap value must be a finite length"
-            )
-        h = np.array(h2, dtype=np.float64, order="C")
-        solve_start = time.perf_counter()
-        conv = DCFFTConvolution(grid.shape[0], grid.shape[1], grid.dx, grid.dy, e_star)
-        p_init = None if initial is None else interpolate_pressure(initial, grid)
-        state = _polonsky_keer(
-            h, conv, grid.dx * grid.dy, load, approach, e_star,
-            settings.tolerance, settings.max_iterations, callback, settings.preconditioner == "fft", p_init,
-        )
-        solve_time = time.perf_counter() - solve_start
-        pressure = state.pressure
-        mask = pressure > 0.0
-        if not mask.any():
-            raise InvalidInputError(
-                f"no cell is in contact on the {grid.shape[1]} × {grid.shape[0]} grid: "
-                "the approach or load is too small for the cell size"
-            )
-        if not _touches_edge(mask):
-            break
-        if attempt == settings.max_enlargements:
-            raise DomainTooSmallError(
-                f"pressure reaches the edge of the {window.width * 1e3:.4g} × "
-                f"{window.height * 1e3:.4g} mm domain after {attempt} enlargements: "
-                "give a larger window or check the gap"
-            )
-        window = window.scaled(settings.enlarge_factor)
-
-    field = PressureField(
-        x=grid.x, y=grid.y, pressure=pressure, contact=mask, deformed_gap=state.gap
+        initial = _multilevel_start(gap, e_star, load, approach, window, dx, dy, settings, levels, arch)
+    grid, state, solve_time = _solve_enlarging(
+        gap, e_star, load, approach, window, dx, dy, settings, callback, initial
     )
-    summary = summarize_field(field, state.approach)
-    across = min(2 * summary.semi_axis_x / grid.dx, 2 * summary.semi_axis_y / grid.dy)
-    if across < 3:
-        raise InvalidInputError(
-            f"the grid is too coarse for the patch: it spans {across:.1f} cells across "
-            f"(cell {grid.dx * 1e3:.4g} × {grid.dy * 1e3:.4g} mm); the rule is at least 3, "
-            f"and {settings.min_cells_across} for percent accuracy"
-        )
-    if across < settings.min_cells_across:
-        warnings.warn(
-            f"the patch spans only {across:.1f} cells across (cell {grid.dx * 1e3:.4g} mm); "
-            f"p_max and area errors of several percent are likely below "
-            f"{settings.min_cells_across} cells",
-            GridResolutionWarning,
-            stacklevel=2,
-        )
-    convergence = Convergence(
-        iterations=state.iterations,
-        residual=state.residual,
-        residual_history=np.asarray(state.residual_history),
-        converged=state.converged,
-        tolerance=settings.tolerance,
-        wall_time=solve_time,
-        active_history=np.asarray(state.active_history, dtype=np.int64),
-        force_error_history=np.asarray(state.force_error_history),
-    )
-    result = ContactResult(
-        method="grid",
-        summary=summary,
-        pressure=field,
-        convergence=convergence,
-        wall_time=time.perf_counter() - start,
-    )
-    if not state.converged:
-        message = (
-            f"the grid solver did not converge: relative change {state.residual:.3g} after "
-            f"{state.iterations} iterations (tolerance {settings.tolerance:g}, limit "
-            f"{settings.max_iterations})"
-        )
-        if not settings.allow_unconverged:
-            raise NotConvergedError(message, result)
-        warnings.warn(message, RuntimeWarning, stacklevel=2)
-    return result
+    return _result(grid, state, settings, solve_time, start)
 
 
-__all__ = ["Grid", "GridSettings", "IterationCallback", "interpolate_pressure", "make_grid", "solve_grid"]
+__all__ = [
+    "Grid", "GridSettings", "IterationCallback", "automatic_levels", "interpolate_pressure", "make_grid",
+    "sample_gap", "solve_grid", "warm_up",
+]

@@ -1,0 +1,224 @@
+"""The Polonsky–Keer constrained conjugate gradient on one grid, as a solver state with a ``step()``.
+
+Polonsky & Keer, "A numerical method for solving rough contact problems based on the
+multi-level multi-summation and conjugate gradient techniques", Wear 231 (1999) 206–219:
+conjugate directions on the contact set {p > 0}, projection p >= 0, re-entry of overlapping
+points, and (under load control) a load constraint kept exact by removing the mean of the
+gap on the contact set and rescaling the pressure. With the FFT preconditioner the search
+direction is built from z = P K⁻¹ P g (P: restriction to the contact set and, under load
+control, removal of the mean) instead of g; β = (z·g)/(z_old·g_old), τ = (g·t)/(t·Kt).
+
+All element-wise and reduction work runs in Taichi kernels (``tcontact.kernels.projection``);
+the transforms in :class:`tcontact.halfspace.convolution.DCFFTConvolution`. Fields are float64
+arrays of shape (ny, nx) indexed [iy, ix]; h and u in m, p in Pa.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..halfspace.convolution import DCFFTConvolution
+from ..kernels import projection
+
+#: Progress callback: (iteration, relative change, contact cells, relative force error).
+IterationCallback = Callable[[int, float, int, float], None]
+
+#: A full u = K p at least every this many iterations bounds the round-off of the in-place update.
+REFRESH_EVERY = 8
+
+
+@dataclass
+class Outcome:
+    """What one constrained-CG solve ends with: pressure [Pa] and deformed gap [m], (ny, nx)."""
+
+    pressure: np.ndarray
+    gap: np.ndarray
+    approach: float
+    iterations: int
+    residual: float
+    converged: bool
+    residual_history: list = field(default_factory=list)
+    active_history: list = field(default_factory=list)
+    force_error_history: list = field(default_factory=list)
+
+
+def initial_pressure(
+    h: np.ndarray, cell_area: float, e_star: float, load: float | None, approach: float | None,
+    p_init: np.ndarray | None,
+) -> np.ndarray:
+    """A positive start (ny, nx) [Pa]: ``p_init`` (rescaled to the load), else uniform or overlap-shaped."""
+    if p_init is not None and p_init.sum() > 0.0:
+        p = np.array(p_init, dtype=np.float64, order="C")
+        if load is not None:
+            p *= load / (p.sum() * cell_area)
+        return p
+    if load is not None:
+        return np.full(h.shape, load / (h.size * cell_area))
+    # Any positive start works; this one has the scale of a patch as large as the overlap.
+    overlap = np.clip(approach - h, 0.0, None)
+    size = math.sqrt(max(np.count_nonzero(overlap), 1) * cell_area)
+    p = overlap * e_star / size
+    if not p.any():
+        p.flat[np.argmin(h)] = e_star * approach / math.sqrt(cell_area)
+    return p
+
+
+class ConstrainedCG:
+    """State of the constrained CG: the fields, the scalars carried between iterations, the record.
+
+    ``step()`` does one iteration and returns True when the solve has ended (converged or
+    stalled); ``outcome()`` computes the final deformed gap and returns the result.
+    """
+
+    def __init__(
+        self, h: np.ndarray, conv: DCFFTConvolution, cell_area: float, e_star: float, *,
+        load: float | None = None, approach: float | None = None, tol: float = 1e-8,
+        precondition: bool = True, p_init: np.ndarray | None = None,
+    ):
+        shape = h.shape
+        self.h, self.conv, self.cell_area = h, conv, cell_area
+        self.load, self.approach, self.tol = load, approach, tol
+        self.load_control = load is not None
+        self.precondition = precondition
+        self.p = initial_pressure(h, cell_area, e_star, load, approach, p_init)
+        self.p_old = np.empty(shape)
+        self.g = np.empty(shape)
+        self.t = np.zeros(shape)
+        self.u = np.empty(shape)
+        self.r = np.empty(shape)
+        self.z = np.empty(shape) if precondition else self.g
+        # Row partial sums (see kernels.projection); summed here in a fixed order.
+        self.partial = np.zeros((shape[0], 4))
+        self.offset = 0.0 if self.load_control else float(approach)
+        self.g_old = 1.0
+        self.conjugate = False
+        self.u_current = False  # whether u = K p already holds (updated in place, see step)
+        self.since_refresh = 0
+        self.iteration = 0
+        self.residual = math.inf
+        self.converged = False
+        self.residual_history: list[float] = []
+        self.active_history: list[int] = []
+        self.force_error_history: list[float] = []
+
+    def _gap_on_contact(self) -> float | None:
+        """g = K p + h − offset, centred on the contact set under load control; None without contact."""
+        if not self.u_current:
+            self.conv.apply(self.p, self.u)
+            self.since_refresh = 0
+        projection.gap_and_mean(self.u, self.h, self.p, self.g, self.offset, self.partial)
+        sum_g, n_contact = self.partial[:, :2].sum(axis=0)
+        if n_contact == 0.0:
+            return None
+        shift = sum_g / n_contact if self.load_control else 0.0
+        projection.shift_and_norm(self.g, self.p, shift, self.partial)
+        return n_contact
+
+    def _direction(self, n_contact: float) -> float:
+        """Update the search direction t in place; return the (preconditioned) residual norm."""
+        g_norm = self.partial[:, 0].sum()
+        if self.precondition:
+            projection.masked_copy(self.g, self.p, self.r)
+            self.conv.apply_inverse(self.r, self.z)
+            projection.contact_sum(self.z, self.p, self.partial)
+            z_shift = self.partial[:, 0].sum() / n_contact if self.load_control else 0.0
+            projection.center_on_contact(self.z, self.p, z_shift, self.g, self.partial)
+            g_norm = self.partial[:, 0].sum()
+        beta = g_norm / self.g_old if self.conjugate else 0.0
+        projection.update_direction(self.z, self.p, self.t, beta)
+        self.g_old = g_norm
+        return g_norm
+
+    def _update_pressure(self, tau: float) -> tuple[float, float] | None:
+        """Step, project, re-enter, rescale; return (force error, change) or None if the force vanished."""
+        projection.update_pressure(self.p, self.p_old, self.g, self.t, tau, self.partial)
+        sum_p, n_overlap, n_active, n_clipped = self.partial.sum(axis=0)
+        force = sum_p * self.cell_area
+        self.conjugate = n_overlap == 0.0
+        if force <= 0.0:
+            return None
+        if self.load_control:
+            scale = self.load / force
+            force_error = (force - self.load) / self.load
+        else:
+            scale = 1.0
+            force_error = 0.0
+        projection.rescale_and_change(self.p, self.p_old, scale, self.partial)
+        # Where no point left or entered the set, p = scale·(p − τ t) exactly, so u follows
+        # from r = K t without a transform; a full u = K p every REFRESH_EVERY iterations
+        # bounds round-off.
+        self.since_refresh += 1
+        self.u_current = n_clipped == 0.0 and n_overlap == 0.0 and self.since_refresh < REFRESH_EVERY
+        if self.u_current:
+            projection.update_displacement(self.u, self.r, tau, scale)
+        change, total = self.partial[:, :2].sum(axis=0)
+        self.active_history.append(int(n_active))
+        return force_error, change / total if total > 0 else math.inf
+
+    def step(self) -> bool:
+        """One iteration; True when the solve has ended (see ``converged``)."""
+        self.iteration += 1
+        n_contact = self._gap_on_contact()
+        if n_contact is None:
+            return True
+        g_norm = self._direction(n_contact)
+        self.conv.apply(self.t, self.r)
+        projection.step_dots(self.r, self.t, self.g, self.p, self.partial)
+        sum_r, sum_rt, sum_t, sum_gt = self.partial.sum(axis=0)
+        denominator = sum_rt - (sum_r / n_contact) * sum_t if self.load_control else sum_rt
+        if not denominator > 0.0:
+            # t vanished on the contact set: the iterate is stationary.
+            self.converged = bool(g_norm <= 0.0)
+            self.residual = 0.0 if self.converged else self.residual
+            return True
+        updated = self._update_pressure(sum_gt / denominator)
+        if updated is None:
+            return True
+        force_error, self.residual = updated
+        self.residual_history.append(self.residual)
+        self.force_error_history.append(force_error)
+        self.converged = bool(self.residual < self.tol)
+        return self.converged
+
+    def outcome(self) -> Outcome:
+        """Final deformed gap (ny, nx) [m] for the final pressure, and the record."""
+        self.conv.apply(self.p, self.u)
+        projection.gap_and_mean(self.u, self.h, self.p, self.g, 0.0, self.partial)
+        sum_g, n_contact = self.partial[:, :2].sum(axis=0)
+        if self.load_control:
+            final_approach = sum_g / n_contact if n_contact else math.nan
+        else:
+            final_approach = float(self.approach)
+        self.g -= final_approach
+        return Outcome(
+            self.p, self.g, final_approach, self.iteration, self.residual, self.converged,
+            self.residual_history, self.active_history, self.force_error_history,
+        )
+
+
+def solve_constrained(
+    h: np.ndarray, conv: DCFFTConvolution, cell_area: float, e_star: float, *,
+    load: float | None = None, approach: float | None = None, tol: float = 1e-8, max_iter: int = 2000,
+    callback: IterationCallback | None = None, precondition: bool = True, p_init: np.ndarray | None = None,
+) -> Outcome:
+    """Iterate :class:`ConstrainedCG` from gap h (ny, nx) [m] until converged, stalled or ``max_iter``.
+
+    Exactly one of ``load`` [N] and ``approach`` [m]; ``cell_area`` [m²], ``e_star`` [Pa].
+    """
+    state = ConstrainedCG(
+        h, conv, cell_area, e_star, load=load, approach=approach, tol=tol, precondition=precondition, p_init=p_init
+    )
+    while state.iteration < max_iter:
+        done = state.step()
+        if callback is not None and len(state.residual_history) == state.iteration:
+            callback(state.iteration, state.residual, state.active_history[-1], state.force_error_history[-1])
+        if done:
+            break
+    return state.outcome()
+
+
+__all__ = ["REFRESH_EVERY", "ConstrainedCG", "IterationCallback", "Outcome", "initial_pressure", "solve_constrained"]
