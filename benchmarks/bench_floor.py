@@ -1,0 +1,158 @@
+"""The transform floor of the grid solver: each solve as a multiple of (transform pairs used × one pair's time).
+
+    .venv/bin/python benchmarks/bench_floor.py [--sizes 64,256,512,1024] [--cases hertz-460/300,...]
+        [--repeat 3] [--baseline-src DIR]
+
+Cases as in bench_iterations.py: Hertz 460/300 at 100 kN and the S1002/UIC60 patches at lateral
+shifts 0 and +3 mm (first patch, load control); N cells along the longer side of the window
+(1.25× the estimated patch), automatic multilevel start, tolerance 1e-8.
+
+Per case and N, in a fresh subprocess (so peak RSS is that solve's process):
+- pair [ms]: one zero-padded forward + inverse transform of the fine grid with the transform
+  library in use (``DCFFTConvolution.transform``, best of 20), without the spectral multiply;
+- time / CPU [ms]: wall and process time of the whole solve (best of --repeat), kernels compiled;
+- its: fine-level iterations; all: iterations on every level of the multilevel start;
+- pairs: transform pairs of the whole solve (every ``apply`` and ``apply_inverse``, coarse
+  levels counted at their own size as a fraction of the fine pair: Σ pairs·(cells/fine cells));
+  fine pairs/it: pairs on the fine grid per fine-level iteration (the final u = K p included);
+- floor [ms] = pairs × pair; × floor = time / floor;
+- launches: Taichi kernel launches of the solve (all levels).
+Counting runs in a separate, instrumented solve; the timed solves are not instrumented.
+
+--baseline-src DIR runs the same children against another source tree (e.g. the previous
+commit: ``git archive main | tar -x -C DIR`` and ``ln -s ../kernels DIR/tcontact/kernels``)
+in the same run and adds its time, the ratio baseline/this, and max |Δp| / p_max between the
+two solutions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+CHILD = r"""
+import json, resource, sys, time, warnings
+import numpy as np
+warnings.simplefilter("ignore")
+from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, solve_grid
+import tcontact.halfspace.convolution as hc
+import tcontact.kernels.convolution as kc
+import tcontact.kernels.projection as kproj
+case, n, repeat, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+e_star = combined_modulus(STEEL, STEEL)
+if case == "hertz-460/300":
+    gap, load = QuadraticGap(0.46, 0.3), 100e3
+else:
+    from tcontact.geometry import Installation, s1002, uic60, wheel_rail_problems
+    shift = float(case.split("shift")[1]) * 1e-3
+    _, problem = wheel_rail_problems(s1002(), uic60(), Installation(shift=shift), 100e3, e_star)[0]
+    gap, load = problem.gap, problem.load
+settings = GridSettings(cells=n)
+solve_grid(QuadraticGap(0.3, 0.3), e_star, load=1e5, settings=GridSettings(cells=16))  # JIT warm-up
+res = solve_grid(gap, e_star, load=load, settings=settings)
+fine = res.pressure.shape
+times, cpus = [], []
+for _ in range(repeat):
+    t0, c0 = time.perf_counter(), time.process_time()
+    solve_grid(gap, e_star, load=load, settings=settings)
+    times.append(time.perf_counter() - t0)
+    cpus.append(time.process_time() - c0)
+conv = hc.DCFFTConvolution(fine[0], fine[1], res.pressure.x[1] - res.pressure.x[0],
+                           res.pressure.y[1] - res.pressure.y[0], e_star)
+field = np.random.default_rng(0).random(fine)
+pair = []
+for _ in range(20):
+    t0 = time.perf_counter()
+    conv.transform.inverse(conv.transform.forward(field, conv.padded_shape), conv.padded_shape, fine)
+    pair.append(time.perf_counter() - t0)
+# Instrumented solve: count transform pairs (weighted by grid size), iterations, kernel launches.
+count = {"pairs": 0.0, "fine_pairs": 0, "its": 0, "launches": 0}
+def counting(fn, key=None):
+    def wrapped(*a, **k):
+        count["launches"] += key is None
+        if key == "pairs":
+            count["pairs"] += a[0].ny * a[0].nx / (fine[0] * fine[1])
+            count["fine_pairs"] += (a[0].ny, a[0].nx) == fine
+        elif key:
+            count[key] += 1
+        return fn(*a, **k)
+    return wrapped
+for name in ("apply", "apply_inverse"):
+    setattr(hc.DCFFTConvolution, name, counting(getattr(hc.DCFFTConvolution, name), "pairs"))
+for mod in (kproj, kc, hc):
+    for name, obj in list(vars(mod).items()):
+        if hasattr(obj, "_primal"):  # a @ti.kernel
+            setattr(mod, name, counting(obj))
+kproj.update_pressure = (lambda f: (lambda *a: (count.__setitem__("its", count["its"] + 1), f(*a))[1]))(
+    kproj.update_pressure)
+solve_grid(gap, e_star, load=load, settings=settings)
+np.save(out, res.pressure.pressure)
+print(json.dumps({"cells": [fine[1], fine[0]], "its": res.convergence.iterations, "all_its": count["its"],
+                  "pairs": count["pairs"], "fine_pairs": count["fine_pairs"], "launches": count["launches"], "time_s": min(times),
+                  "cpu_s": cpus[int(np.argmin(times))], "pair_s": min(pair),
+                  "peak_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def run_child(case: str, n: int, repeat: int, src: str | None, out: Path) -> dict:
+    """One case in a fresh process (against ``src`` when given); its record, or an 'error' entry."""
+    env = dict(os.environ)
+    if src:
+        env["PYTHONPATH"] = src
+    proc = subprocess.run([sys.executable, "-c", CHILD, case, str(n), str(repeat), str(out)],
+                          capture_output=True, text=True, env=env, cwd=src or None)
+    if proc.returncode != 0:
+        return {"error": (proc.stderr.strip().splitlines() or ["?"])[-1]}
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def row(case: str, n: int, r: dict, base: dict | None, dp: float) -> str:
+    floor = r["pairs"] * r["pair_s"]
+    cells = [case, n, f"{r['cells'][0]}×{r['cells'][1]}", f"{r['time_s'] * 1e3:.1f}", f"{r['cpu_s'] * 1e3:.1f}",
+             r["its"], r["all_its"], f"{r['pairs']:.1f}", f"{r['fine_pairs'] / max(r['its'], 1):.2f}",
+             f"{r['pair_s'] * 1e3:.2f}", f"{floor * 1e3:.1f}", f"{r['time_s'] / floor:.2f}", r["launches"],
+             f"{r['peak_MiB']:.0f}"]
+    if base is not None:
+        cells += [f"{base['time_s'] * 1e3:.1f}", base["all_its"], f"{base['time_s'] / r['time_s']:.2f}×", f"{dp:.1e}"]
+    return "| " + " | ".join(str(c) for c in cells) + " |"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", default="64,256,512,1024")
+    ap.add_argument("--cases", default="hertz-460/300,s1002-uic60-shift0,s1002-uic60-shift3")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--baseline-src", help="source tree of the code to compare with, in the same run")
+    args = ap.parse_args()
+    cols = ["case", "N", "cells", "time [ms]", "CPU [ms]", "its", "all its", "pairs", "fine pairs/it", "pair [ms]",
+            "floor [ms]", "× floor", "launches", "peak RSS [MiB]"]
+    if args.baseline_src:
+        cols += ["baseline [ms]", "baseline all its", "baseline/this", "max |Δp|/p_max"]
+    print("command: `.venv/bin/python benchmarks/bench_floor.py " + " ".join(sys.argv[1:]) + "`")
+    print("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols), flush=True)
+    with tempfile.TemporaryDirectory(prefix="bench_floor_") as tmp:
+        for case in args.cases.split(","):
+            for n in (int(s) for s in args.sizes.split(",")):
+                mine, theirs = Path(tmp) / "this.npy", Path(tmp) / "base.npy"
+                r = run_child(case, n, args.repeat, None, mine)
+                base, dp = None, float("nan")
+                if args.baseline_src:
+                    base = run_child(case, n, args.repeat, str(Path(args.baseline_src).resolve()), theirs)
+                    if "error" not in base and "error" not in r:
+                        p, q = np.load(mine), np.load(theirs)
+                        dp = float(np.abs(p - q).max() / q.max()) if p.shape == q.shape else float("inf")
+                if "error" in r or (base is not None and "error" in base):
+                    print(f"| {case} | {n} | failed: {r.get('error') or base.get('error')} |", flush=True)
+                    continue
+                print(row(case, n, r, base, dp), flush=True)
+
+
+if __name__ == "__main__":
+    main()
