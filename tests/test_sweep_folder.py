@@ -151,3 +151,12 @@ def test_pool_workers_exit_when_the_driver_is_killed(tmp_path):
     finally:
         with __import__("contextlib").suppress(ProcessLookupError):
             os.killpg(driver.pid, signal.SIGKILL)
+
+
+def test_a_new_name_is_the_same_study(tmp_path):
+    run(hertz_study(), tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "another study" notice: the cases are the same
+        again = run(hertz_study(name="renamed"), tmp_path)
+    assert again.skipped == 3 and again.computed == []
+    assert json.loads((tmp_path / "study.json").read_text())["name"] == "renamed"

@@ -166,9 +166,18 @@ def set_aside(path: Path, reason: str, writable: bool) -> None:
     )
 
 
+#: Keys of a study definition that label or present results but do not change them.
+PRESENTATION_KEYS = frozenset({"name", "output"})
+
+
 def different_keys(old: dict, new: dict) -> list[str]:
-    """Top-level keys whose values differ between two study definitions."""
-    return sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+    """Top-level keys whose values differ between two study definitions, labels aside.
+
+    A new name (or other output options) keeps the same cases and numbers, so it is not
+    "another study"; any other key is.
+    """
+    keys = (set(old) | set(new)) - PRESENTATION_KEYS
+    return sorted(k for k in keys if old.get(k) != new.get(k))
 
 
 def read_definition(path: Path) -> dict | None:

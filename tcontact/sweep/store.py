@@ -201,13 +201,24 @@ class StudyStore:
     def run(self, definition: dict, overwrite: bool = False) -> Iterator[StudyStore]:
         """Own the folder for one run of the study ``definition``; see the module doc.
 
-        Refuses (:class:`StudyFolderError`) a folder that holds another study unless
-        ``overwrite``, and a folder another live run holds.
+        Takes the folder's lock first (a writable folder), then refuses
+        (:class:`StudyFolderError`) a folder that holds another study unless ``overwrite``.
         """
-        definition = json.loads(json.dumps(definition))
+        lock = FolderLock(self.root)
+        if self.writable:
+            lock.acquire()
+        try:
+            self._adopt(json.loads(json.dumps(definition)), overwrite)
+            yield self
+        finally:
+            lock.release()
+
+    def _adopt(self, definition: dict, overwrite: bool) -> None:
+        """Check the stored definition against ``definition`` and store the new one."""
         stored = read_definition(self.root / "study.json")
-        if stored is not None and stored != definition:
-            keys = ", ".join(different_keys(stored, definition))
+        changed = different_keys(stored, definition) if stored is not None else []
+        if changed:
+            keys = ", ".join(changed)
             if not self.writable:
                 raise StudyFolderError(
                     f"the study folder {self.root} is read-only and holds another study (different {keys}): "
@@ -226,17 +237,10 @@ class StudyStore:
                 f"{self.root} held another study (different {keys}): its results table is kept as "
                 "results.previous.parquet and replaced by this study's",
                 StudyFolderWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
-        lock = FolderLock(self.root)
-        if self.writable:
-            lock.acquire()
-        try:
-            if self.writable and stored != definition:
-                self.write_study(definition)
-            yield self
-        finally:
-            lock.release()
+        if self.writable and stored != definition:
+            self.write_study(definition)
 
     def require_writable(self, pending: int) -> None:
         """Refuse to compute ``pending`` cases into a read-only folder."""
