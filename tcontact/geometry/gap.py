@@ -270,7 +270,7 @@ def build_gap(
     projection = math.cos(gamma) + math.sin(gamma) * slope_w
     rho = wheel_radius + search.wheel.profile.z(np.clip(u_wheel, search.wheel.profile.y_min,
                                                         search.wheel.profile.y_max))
-    return WheelRailGap(
+    gap = WheelRailGap(
         point=point,
         s=s,
         lateral=lateral - clearance,
@@ -280,6 +280,9 @@ def build_gap(
         ends=(end_lo, end_hi),
         normal_clearance=max(clearance, 0.0),
     )
+    # A placed wheel that is more than a body of revolution about a horizontal axle across the
+    # track (a yawed wheelset's wheel) replaces the gap by its exact one; see PlacedProfile.
+    return search.wheel.patch_gap(gap, search.rail)
 
 
 # ---------------------------------------------------------------------------- patches
@@ -517,11 +520,28 @@ def solve_wheel_rail(
         InvalidInputError: a patch runs off the profiles, interpenetration, bad values.
         NotConvergedError: the load split did not converge.
     """
+    search = contact_search(wheel, rail, installation or Installation())
+    return solve_search(search, load=load, e_star=e_star, method=method, load_component=load_component,
+                        settings=settings, tolerance=tolerance, max_iterations=max_iterations, **options)
+
+
+def solve_search(
+    search: ContactSearch,
+    *,
+    load: float,
+    e_star: float,
+    method: str = "grid",
+    load_component: str = "vertical",
+    settings=None,
+    tolerance: float = 1e-4,
+    max_iterations: int = 20,
+    **options,
+) -> WheelRailResult:
+    """Solve the patches of a contact search (any placement: :func:`solve_wheel_rail` or a
+    wheelset's wheel); arguments as for :func:`solve_wheel_rail`."""
     from ..normal.methods import solve
 
-    installation = installation or Installation()
     load = require_finite_positive("wheel load", load, "N")
-    search = contact_search(wheel, rail, installation)
     patches = wheel_rail_patches(search, load, e_star, load_component=load_component)
     weights = _weights(patches, load_component)
     approach_h = _hertz_common_approach(patches, load, e_star, weights)

@@ -152,6 +152,19 @@ class PlacedProfile:
                 break
         return u
 
+    def patch_gap(self, gap, rail: PlacedProfile):
+        """The gap of a patch for this placement: ``gap`` as built from the profiles.
+
+        That gap is exact for a wheel whose axle lies in the track's y–z plane (no yaw); a
+        placement that is not (:class:`tcontact.geometry.wheelset.WheelLocus`) returns its
+        own exact gap here.
+        """
+        return gap
+
+    def lifted_to(self, z_offset: float) -> PlacedProfile:
+        """The same placement with the vertical offset ``z_offset`` [m] (z down)."""
+        return replace(self, z_offset=z_offset)
+
     def surface(self, y_track) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(z_t, dz_t/dy_t, u) at track lateral positions ``y_track`` [m]."""
         u = self.parameter(y_track)

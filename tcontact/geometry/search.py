@@ -146,10 +146,28 @@ def contact_search(
             their common range (the wheel would touch beyond the profiles).
     """
     installation = installation or Installation()
-    if not step > 0:
-        raise InvalidInputError(f"search step {step} m must be > 0")
     rail_t = installed_rail(rail, installation)
     wheel_t = installed_wheel(wheel, rail, installation)
+    return search_placed(wheel_t, rail_t, installation, step=step, prominence=prominence)
+
+
+def search_placed(
+    wheel_t: PlacedProfile,
+    rail_t: PlacedProfile,
+    installation: Installation,
+    *,
+    step: float = 0.01 * MM,
+    prominence: float = 1e-4 * MM,
+) -> ContactSearch:
+    """:func:`contact_search` for a wheel and a rail already placed in the track frame.
+
+    ``wheel_t`` is any placed wheel curve with the interface of :class:`PlacedProfile`
+    (``profile``, ``track_of``, ``surface``, ``y_range``, ``lifted_to``): the installed
+    wheel profile, or the contact locus of a yawed wheelset's wheel.
+    """
+    wheel, rail = wheel_t.profile, rail_t.profile
+    if not step > 0:
+        raise InvalidInputError(f"search step {step} m must be > 0")
     lo, hi = overlap(wheel_t, rail_t)
     n = int(math.ceil((hi - lo) / step)) + 1
     y = np.linspace(lo, hi, n)
@@ -194,7 +212,7 @@ def contact_search(
     for a, b in zip(peaks, peaks[1:]):
         bounds.append(int(a + np.argmax(g[a : b + 1])))
     bounds.append(n - 1)
-    wheel_low = PlacedProfile(wheel_t.profile, wheel_t.angle, wheel_t.y_offset, g0)
+    wheel_low = wheel_t.lifted_to(g0)
     points = []
     for j, (yc, gc) in enumerate(refined):
         zr, slope, u_rail = rail_t.surface(yc)
