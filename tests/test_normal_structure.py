@@ -8,9 +8,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1] / "tcontact"
-# grid.py (the half-space grid solver) is reshaped on its own (its 124-line Polonsky–Keer
-# loop and its kernel import inside a function); the checks below cover the other modules.
-NORMAL = sorted(p for p in (ROOT / "normal").glob("*.py") if p.name != "grid.py")
+NORMAL = sorted((ROOT / "normal").glob("*.py"))
 CORE = [ROOT / "results.py", ROOT / "gaps.py"]
 MAX_LINES = 80
 
