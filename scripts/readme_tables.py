@@ -1,6 +1,6 @@
 """The accuracy tables of README.md and docs/methods.md, regenerated from runs.
 
-    .venv/bin/python scripts/readme_tables.py --run      # solve everything (~1 min on 2 cores),
+    .venv/bin/python scripts/readme_tables.py --run      # solve everything (about 1 min of CPU time),
                                                          # store benchmarks/results/accuracy.json
     .venv/bin/python scripts/readme_tables.py            # rewrite the tables from the stored runs
     .venv/bin/python scripts/readme_tables.py --check    # exit 1 if a table differs from them
@@ -14,6 +14,7 @@ command, the machine and the date. The runs, all at Q = 100 kN (Tab. 1) or 60 an
   and 460/300, window 1.25× the ellipse, N cells along its longer side, tolerance 1e-8;
 * ``tab1``: every method on the paper's Tab. 1 bodies (grid cell 0.05 mm; strip 31 strips,
   KP/KPEC 61), with the paper's printed rows;
+* ``strip_convergence``: the strip method on 460/300 against exact Hertz for M strips;
 * ``sweep``: S1002 on 60E1 at 1:40, wheel radius 460 mm, shifts −10…+10 mm, every method on
   the patch carrying the largest normal force (grid at its default resolution, 24 cells over
   the smaller semi-axis), as ``tcontact compare --sweep`` runs it.
@@ -37,10 +38,14 @@ from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, hertz_
 from tcontact.errors import TContactError
 from tcontact.geometry import Installation, s1002, solve_wheel_rail, uic60
 from tcontact.normal.methods import NormalProblem, solve
+from tcontact.normal.strip import StripSettings, solve_strip
 
 ROOT = Path(__file__).resolve().parents[1]
 STORE = ROOT / "benchmarks" / "results" / "accuracy.json"
-FILES = {"README.md": ("grid_refinement", "tab1_summary", "sweep_summary"), "docs/methods.md": ("tab1", "sweep")}
+FILES = {
+    "README.md": ("grid_refinement", "tab1_summary", "sweep_summary"),
+    "docs/methods.md": ("tab1", "strip_convergence", "sweep"),
+}
 
 Q = 1e5
 TAB1_BODIES = ((300, 300), (460, 300), (625, 300))
@@ -50,6 +55,7 @@ SWEEP_LOADS_KN = (100, 60)
 SWEEP_SHIFTS_MM = tuple(range(-10, 11))
 REFINEMENT = {"300/300": (0.3, 0.3), "460/300": (0.46, 0.3)}
 REFINEMENT_N = (128, 256, 512, 1024)
+STRIP_COUNTS = (5, 11, 21, 31, 41, 61)
 
 #: Lack & Gerlici, Tab. 1 (Q = 100 kN, E = 2.1e5 MPa, ν = 0.277): (R1, R2) [mm] -> method ->
 #: (full axes 2a, 2b [mm], area [mm²], p_max [MPa]), as printed.
@@ -109,6 +115,17 @@ def run_tab1(e_star: float) -> list[dict]:
     return rows
 
 
+def run_strip_convergence(e_star: float) -> list[dict]:
+    gap = QuadraticGap(0.46, 0.3)
+    hz = hertz_exact(*gap.curvatures, Q, e_star)
+    rows = []
+    for m in STRIP_COUNTS:
+        s = solve_strip(gap, e_star, Q, settings=StripSettings(strips=m)).summary
+        rows.append({"strips": m, "p_max_err": s.p_max / hz.p_max - 1, "area_err": s.area / hz.area - 1,
+                     "semi_axis_y_err": s.semi_axis_y / hz.semi_axis_y - 1, "approach_err": s.approach / hz.approach - 1})
+    return rows
+
+
 def run_sweep(e_star: float) -> list[dict]:
     rows = []
     wheel, rail = s1002(), uic60()
@@ -138,6 +155,7 @@ def run_all() -> dict:
         "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "grid_refinement": run_refinement(e_star),
         "tab1": run_tab1(e_star),
+        "strip_convergence": run_strip_convergence(e_star),
         "sweep": run_sweep(e_star),
     }
 
@@ -197,6 +215,14 @@ def table_tab1(data: dict) -> str:
     return _table(header, rows)
 
 
+def table_strip_convergence(data: dict) -> str:
+    rows = data["strip_convergence"]
+    lines = [("Δp_max 460/300", "p_max_err"), ("Δarea 460/300", "area_err"), ("Δa_y 460/300", "semi_axis_y_err"),
+             ("Δδ 460/300", "approach_err")]
+    return _table(["strips M"] + [str(r["strips"]) for r in rows],
+                  [[label] + [f"{r[key]:+.1e}" for r in rows] for label, key in lines])
+
+
 def sweep_errors(data: dict, method: str) -> tuple[list[tuple], int]:
     """(|Δp_max| [%], |Δarea| [%], shift, load) against the grid for every case both solved, and
     the number of cases ``method`` did not solve."""
@@ -254,6 +280,7 @@ TABLES = {
     "grid_refinement": table_grid_refinement,
     "tab1_summary": table_tab1_summary,
     "tab1": table_tab1,
+    "strip_convergence": table_strip_convergence,
     "sweep_summary": table_sweep_summary,
     "sweep": table_sweep,
 }

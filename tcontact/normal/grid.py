@@ -28,7 +28,7 @@ from ..errors import (
     NotConvergedError,
     require_finite_positive,
 )
-from ..gaps import Window
+from ..gaps import Gap, Window
 from ..halfspace.convolution import DCFFTConvolution
 from ..kernels import projection
 from ..results import ContactResult, Convergence, PressureField, summarize_field
@@ -320,7 +320,7 @@ def _result(grid: Grid, state: Outcome, settings: GridSettings, solve_time: floa
 
 
 def solve_grid(
-    gap,
+    gap: Gap,
     e_star: float,
     *,
     load: float | None = None,
