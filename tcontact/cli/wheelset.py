@@ -1,0 +1,118 @@
+"""``tcontact wheelset``: both wheels of a wheelset at a lateral displacement, yaw and roll.
+
+Track coordinates x along the track, y to the right, z down; a positive ``--y`` moves the
+wheelset to the right; yaw about z and roll about x by the right-hand rule (the Manchester
+contact benchmark's conventions, see :mod:`tcontact.geometry.wheelset`). Each wheel is
+pressed onto its own rail by ``--fz``. ``--json``: one object per patch and one total per side.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..errors import InvalidInputError
+from ..geometry.installation import Installation
+from ..geometry.readers import load_profile
+from ..geometry.wheelset import SIDES, WheelsetPosition, rigid_roll, solve_wheelset, wheelset_records
+from ..normal.grid import GridSettings
+from ..units import parse_angle, parse_force, parse_length, parse_ratio
+from .common import add_material_arguments, contact_modulus, format_table, print_json
+
+METHODS = ("grid", "strip", "hertz", "kp", "kpec")
+
+COLUMNS = [
+    ("side", "side", ""),
+    ("patch", "patch", ""),
+    ("method", "method", ""),
+    ("normal_force_N", "N [N]", ".1f"),
+    ("p_max_MPa", "p_max [MPa]", ".1f"),
+    ("area_mm2", "area [mm²]", ".2f"),
+    ("contact_angle_deg", "γ [°]", ".2f"),
+    ("x_contact_mm", "x [mm]", "+.3f"),
+    ("y_contact_mm", "y [mm]", "+.3f"),
+    ("z_contact_mm", "z [mm]", "+.4f"),
+    ("y_rail_mm", "y_rail [mm]", "+.3f"),
+    ("y_wheel_mm", "y_wheel [mm]", "+.3f"),
+]
+TOTAL_COLUMNS = [
+    ("side", "side", ""),
+    ("method", "method", ""),
+    ("vertical_force_N", "F_z [N]", ".1f"),
+    ("lateral_force_N", "F_y [N]", "+.1f"),
+    ("y_mm", "y [mm]", "+.3f"),
+    ("yaw_rad", "yaw [rad]", "+.6f"),
+    ("roll_rad", "roll [rad]", "+.6f"),
+]
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "wheelset",
+        help="both wheels of a wheelset at lateral displacement, yaw and roll (Manchester benchmark conventions)",
+        description=(
+            "Normal contact of both wheels of a wheelset: exact 3-D gap of the yawed, rolled wheels, "
+            "each wheel pressed onto its own rail. Bare numbers: mm, N, MPa, rad."
+        ),
+    )
+    p.add_argument("--y", default="0", help="lateral displacement of the wheelset, + to the right (default 0 mm)")
+    p.add_argument("--yaw", default="0", help="yaw angle, e.g. 2.4mrad or 0.1deg (bare: rad; default 0)")
+    p.add_argument("--roll", default="0", help="roll angle (bare: rad), or 'auto': both wheels touch (default 0)")
+    p.add_argument("--fz", required=True, help="vertical force on each wheel, e.g. 10kN (bare number: N)")
+    p.add_argument("--side", choices=("right", "left", "both"), default="both", help="which wheels (default both)")
+    p.add_argument("--wheel", default="s1002", help="wheel profile: s1002 or a file (.prw, .csv, .whl)")
+    p.add_argument("--rail", default="uic60", help="rail profile: uic60 (60e1), 60e2 or a file (.prr, .csv, .ban)")
+    p.add_argument("--gauge", default="1435", help="track gauge 14 mm below the top of rail (default 1435 mm)")
+    p.add_argument("--flange-back", default="1360", help="flange-back distance (default 1360 mm)")
+    p.add_argument("--wheel-radius", default="460", help="nominal rolling radius (default 460 mm)")
+    p.add_argument("--inclination", default="1/40", help="rail inclination (default 1/40)")
+    p.add_argument(
+        "--rail-file-inclination",
+        default=None,
+        help="a rail file stored inclined (e.g. 1/40 for the benchmark's MBench .prr): un-incline it on reading",
+    )
+    add_material_arguments(p)
+    p.add_argument("--cell", default="0.2mm", help="grid cell size for grid and strip (default 0.2 mm)")
+    p.add_argument("--method", default="grid", help=f"one of {', '.join(METHODS)} (default grid)")
+    p.add_argument("--json", action="store_true", help="one JSON object per patch and one total per side")
+    p.set_defaults(run=run)
+
+
+def _track(args: argparse.Namespace) -> Installation:
+    return Installation(
+        gauge=parse_length(args.gauge, "--gauge"),
+        flange_back=parse_length(args.flange_back, "--flange-back"),
+        wheel_radius=parse_length(args.wheel_radius, "--wheel-radius"),
+        inclination=parse_ratio(args.inclination, "--inclination"),
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    method = args.method.strip()
+    if method not in METHODS:
+        raise InvalidInputError(f"--method {args.method!r}: use one of {', '.join(METHODS)}")
+    rail_options = {}
+    if args.rail_file_inclination:
+        rail_options["inclination"] = parse_ratio(args.rail_file_inclination, "--rail-file-inclination")
+    wheel, rail = load_profile(args.wheel, "wheel"), load_profile(args.rail, "rail", **rail_options)
+    track = _track(args)
+    y, yaw = parse_length(args.y, "--y"), parse_angle(args.yaw, "--yaw")
+    if args.roll.strip() == "auto":
+        roll = rigid_roll(wheel, rail, track, y, yaw)
+        print(f"roll from the rigid wheelset: {roll:+.6e} rad ({roll * 1e3:+.4f} mrad)", file=sys.stderr)
+    else:
+        roll = parse_angle(args.roll, "--roll")
+    position = WheelsetPosition(y, yaw, roll)
+    sides = SIDES if args.side == "both" else (args.side,)
+    options = {"settings": GridSettings(cell=parse_length(args.cell, "--cell"))} if method == "grid" else {}
+    results = solve_wheelset(wheel, rail, track, position, load=parse_force(args.fz, "--fz"),
+                             e_star=contact_modulus(args), sides=sides, method=method, **options)
+    rows = wheelset_records(results, position)
+    if args.json:
+        for row in rows:
+            print_json(row)
+        return 0
+    print(format_table([r for r in rows if r["patch"] != "total"], COLUMNS))
+    print()
+    print(format_table([r for r in rows if r["patch"] == "total"], TOTAL_COLUMNS))
+    return 0
