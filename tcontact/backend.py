@@ -2,7 +2,8 @@
 
 Nothing initialises Taichi at import. :func:`ensure_initialized` is called by the solvers
 before their first kernel launch. The arch comes from the argument, else the environment
-variable ``TCONTACT_ARCH`` (cpu, cuda, vulkan, metal, gpu), else cpu. Precision is f64
+variable ``TCONTACT_ARCH`` (cpu, cuda, gpu), else cpu. Vulkan and Metal are refused: they
+cannot run f64 kernels. CUDA requested where there is none runs on the CPU with a warning. Precision is f64
 (:data:`tcontact.kernels.REAL`). Taichi's offline cache is on, so a second process reuses the
 compiled kernels instead of recompiling them.
 """
@@ -13,16 +14,35 @@ import contextlib
 import io
 import os
 import sys
+import warnings
 
 from .errors import InvalidInputError
 
-_ARCHS = ("cpu", "cuda", "vulkan", "metal", "gpu")
+#: Arch names ``tcontact`` runs on: the CPU, CUDA, and "gpu" when Taichi resolves it to CUDA.
+_ARCHS = ("cpu", "cuda", "gpu")
+#: Arch names refused, with the reason: tcontact's kernels are f64 throughout.
+_NO_F64 = {
+    "vulkan": (
+        "Taichi 1.7's Vulkan code generator cannot compile tcontact's 64-bit float (f64) kernels "
+        "(it has no 64-bit log, for one)"
+    ),
+    "metal": "Taichi's Metal backend has no 64-bit floats (f64), which tcontact's kernels need",
+    "opengl": "Taichi's OpenGL backend has no 64-bit floats (f64), which tcontact's kernels need",
+    "gles": "Taichi's OpenGL ES backend has no 64-bit floats (f64), which tcontact's kernels need",
+}
 _state: dict[str, str] = {}
+#: Taichi arch names (``ti.cfg.arch.name``) that run f64 kernels.
+_F64_BACKENDS = ("x64", "arm64", "cuda")
 
 
 def requested_arch(arch: str | None = None) -> str:
-    """The arch name to use: the argument, else ``$TCONTACT_ARCH``, else ``"cpu"``."""
+    """The arch name to use: the argument, else ``$TCONTACT_ARCH``, else ``"cpu"``.
+
+    Raises InvalidInputError for unknown names and for archs that cannot run f64 kernels.
+    """
     name = (arch or os.environ.get("TCONTACT_ARCH") or "cpu").lower()
+    if name in _NO_F64:
+        raise InvalidInputError(f"Taichi arch {name!r} is refused: {_NO_F64[name]}; use cpu or cuda")
     if name not in _ARCHS:
         raise InvalidInputError(f"Taichi arch {name!r} is not one of {', '.join(_ARCHS)}")
     return name
@@ -54,8 +74,28 @@ def ensure_initialized(arch: str | None = None) -> str:
             log_level=ti.ERROR,
             **kwargs,
         )
+    check_backend(name, ti.cfg.arch.name)
     _state["arch"] = name
     return name
+
+
+def check_backend(requested: str, started: str) -> None:
+    """After ``ti.init``: refuse a backend without f64; say so when CUDA fell back to the CPU.
+
+    ``requested``: the arch name asked for; ``started``: Taichi's name of the arch it started
+    (``x64``, ``arm64``, ``cuda``, ``vulkan``, ...).
+    """
+    if started not in _F64_BACKENDS:
+        raise InvalidInputError(
+            f"Taichi arch {requested!r} started on {started}, which cannot run tcontact's 64-bit float "
+            "(f64) kernels; use --arch cpu or cuda"
+        )
+    if requested in ("cuda", "gpu") and started != "cuda":
+        warnings.warn(
+            f"--arch {requested}: CUDA is not available here, Taichi runs on the CPU ({started}) instead",
+            RuntimeWarning,
+            stacklevel=3,
+        )
 
 
 def current_arch() -> str | None:

@@ -15,6 +15,10 @@ class InvalidInputError(TContactError, ValueError):
     """An input value breaks a stated rule (CLI exit status 3)."""
 
 
+class UsageError(TContactError):
+    """Options that cannot be honoured together, e.g. ``--rx`` with ``--wheel`` (CLI exit status 2)."""
+
+
 class NoContactError(TContactError):
     """The bodies do not touch for the requested position or load (CLI exit status 3)."""
 

@@ -4,22 +4,85 @@ Each subcommand lives in its own module of this package with ``add_parser(subpar
 and ``run(args) -> int``; :data:`SUBCOMMANDS` lists them. Railway units at this edge: a bare
 number is mm, N or MPa; suffixes (``100kN``, ``210GPa``, ``0.1mm``) override.
 
-Exit status: 0 ok, 2 usage, 3 invalid input, 4 not converged.
+Exit status: 0 ok, 2 usage, 3 invalid input (also a file that cannot be read or written),
+4 not converged, 130 interrupted (Ctrl-C), 141 output pipe closed by the reader.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
+import re
 import sys
 import warnings
 
-from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError
+from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
 
 EXIT_OK, EXIT_USAGE, EXIT_INVALID, EXIT_NOT_CONVERGED = 0, 2, 3, 4
+#: Ctrl-C (128 + SIGINT), as a shell reports a process ended by it.
+EXIT_INTERRUPTED = 130
+#: The reader of stdout went away (128 + SIGPIPE), as a shell reports it.
+EXIT_BROKEN_PIPE = 141
 
 #: Subcommand modules, in the order they appear in ``tcontact --help``.
 SUBCOMMANDS = ["hertz", "solve", "demo", "view", "sweep", "geometry", "compare"]
+
+# A value that starts with '-' but is a number, a range or a list of them, with or without
+# a unit: -2, -2mm, -.5, -1e-3, -10:10:1, -2:2:0.5mm, -5,0,5, -5kN, -inf, -nan.
+_NEGATIVE_VALUE = re.compile(r"^-(?:\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+def join_negative_values(argv: list[str]) -> list[str]:
+    """``--opt -2:2:1`` → ``--opt=-2:2:1`` for every long option followed by a negative value.
+
+    argparse reads a token that starts with '-' as an option unless it looks like a plain
+    negative number, so ``--shift -2:2:1`` or ``--load -5kN`` would be usage errors in some
+    subcommands and values in others. Joining them first makes every subcommand read them
+    alike (and then judge the value: ``--load -5kN`` is exit 3, not 2). Tokens after ``--``
+    are left alone.
+    """
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--":
+            out += argv[i:]
+            break
+        following = argv[i + 1] if i + 1 < len(argv) else None
+        if (
+            token.startswith("--")
+            and "=" not in token
+            and following is not None
+            and _NEGATIVE_VALUE.match(following)
+        ):
+            out.append(f"{token}={following}")
+            i += 2
+            continue
+        out.append(token)
+        i += 1
+    return out
+
+
+def arch_first(argv: list[str]) -> list[str]:
+    """Move ``--arch X`` / ``--arch=X`` before the subcommand, so it works on either side."""
+    moved: list[str] = []
+    rest: list[str] = []
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--":
+            rest += argv[i:]
+            break
+        if token.startswith("--arch="):
+            moved.append(token)
+        elif token == "--arch" and i + 1 < len(argv):
+            moved.append(f"--arch={argv[i + 1]}")
+            i += 1
+        else:
+            rest.append(token)
+        i += 1
+    return moved + rest
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,7 +91,11 @@ def build_parser() -> argparse.ArgumentParser:
         description="Wheel/rail normal contact: exact half-space grid solver, Hertz, strip methods.",
     )
     parser.add_argument(
-        "--arch", default=None, help="Taichi arch: cpu (default), cuda, vulkan, metal, gpu ($TCONTACT_ARCH)"
+        "--arch",
+        default=None,
+        help="Taichi arch, before or after the subcommand: cpu (default) or cuda; also gpu, which must "
+        "resolve to CUDA: vulkan and metal are refused, tcontact's kernels need 64-bit floats "
+        "($TCONTACT_ARCH)",
     )
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in SUBCOMMANDS:
@@ -37,10 +104,16 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def error(message: object) -> None:
+    """One line on stderr: ``tcontact: error: MESSAGE``."""
+    print(f"tcontact: error: {message}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     # Taichi's own deprecation notices (raised when it is imported) are not the user's business.
     warnings.filterwarnings("ignore", category=DeprecationWarning, message=".*getdefaultlocale")
     parser = build_parser()
+    argv = arch_first(join_negative_values(list(sys.argv[1:] if argv is None else argv)))
     args = parser.parse_args(argv)  # exits 2 on usage errors
     if args.arch:
         from ..backend import requested_arch
@@ -48,21 +121,40 @@ def main(argv: list[str] | None = None) -> int:
         try:
             requested_arch(args.arch)
         except InvalidInputError as exc:
-            print(f"tcontact: error: {exc}", file=sys.stderr)
+            error(exc)
             return EXIT_INVALID
-        import os
-
         os.environ["TCONTACT_ARCH"] = args.arch
     warnings.simplefilter("default")
     warnings.filterwarnings("ignore", category=DeprecationWarning, message=".*getdefaultlocale")
     try:
-        return int(args.run(args) or 0)
+        status = int(args.run(args) or 0)
+        sys.stdout.flush()
+        return status
+    except UsageError as exc:
+        error(exc)
+        return EXIT_USAGE
     except (InvalidInputError, NoContactError, DomainTooSmallError) as exc:
-        print(f"tcontact: error: {exc}", file=sys.stderr)
+        error(exc)
         return EXIT_INVALID
     except NotConvergedError as exc:
-        print(f"tcontact: error: {exc}", file=sys.stderr)
+        error(exc)
         return EXIT_NOT_CONVERGED
+    except KeyboardInterrupt:
+        print("tcontact: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        quiet_stdout()
+        return EXIT_BROKEN_PIPE
+
+
+def quiet_stdout() -> None:
+    """After the reader closed stdout: point it at /dev/null so the exit flush stays quiet."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        # stdout is not a file descriptor (captured in tests): nothing will be flushed to a pipe.
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -5,18 +5,48 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+import tempfile
 from collections.abc import Sequence
+from pathlib import Path
 
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, NotConvergedError
 from ..materials import Material, combined_modulus
-from ..units import parse_force, parse_length, parse_stress
+from ..units import parse_quantity
+
+#: What a bare number on the command line means, for the help texts.
+BARE_UNITS = "a bare number is mm, N or MPa"
 
 
-def si(text: str, kind: str) -> float:
-    """Read ``text`` as a length, force or stress in SI, raising InvalidInputError."""
-    parser = {"length": parse_length, "force": parse_force, "stress": parse_stress}[kind]
-    return parser(text)
+def si(text: str, kind: str, what: str | None = None) -> float:
+    """Read ``text`` as a quantity of ``kind`` (see :mod:`tcontact.units`) in SI.
+
+    ``what`` names the option in messages (``"--load"``). Raises InvalidInputError.
+    """
+    return parse_quantity(text, kind, what)
+
+
+def positive(text: str, kind: str, what: str) -> float:
+    """A quantity that must be > 0 (a load, a radius, a cell size), in SI."""
+    value = si(text, kind, what)
+    if not value > 0.0:
+        raise InvalidInputError(f"{what} {text} must be > 0")
+    return value
+
+
+#: Exit statuses of a partly failed run (as in :mod:`tcontact.cli`).
+EXIT_INVALID, EXIT_NOT_CONVERGED = 3, 4
+
+
+def failure_status(current: int, exc: Exception) -> int:
+    """Exit status after one method (of several) failed with ``exc``, given the status so far.
+
+    Invalid input (3) outranks not converged (4): the worse of the two is reported.
+    """
+    if isinstance(exc, NotConvergedError):
+        return current or EXIT_NOT_CONVERGED
+    return EXIT_INVALID
 
 
 def add_material_arguments(p: argparse.ArgumentParser) -> None:
@@ -26,12 +56,56 @@ def add_material_arguments(p: argparse.ArgumentParser) -> None:
 
 def contact_modulus(args: argparse.Namespace) -> float:
     """E* [Pa] from --young and --poisson (same material for both bodies)."""
+    nu = si(args.poisson, "ratio", "--poisson")
+    young = positive(args.young, "stress", "--young")
     try:
-        nu = float(args.poisson)
-    except ValueError as exc:
-        raise InvalidInputError(f"--poisson {args.poisson!r} is not a number") from exc
-    material = Material(young_modulus=si(args.young, "stress"), poisson_ratio=nu)
+        material = Material(young_modulus=young, poisson_ratio=nu)
+    except InvalidInputError as exc:
+        raise InvalidInputError(f"{exc} (--young {args.young}, --poisson {args.poisson})") from exc
     return combined_modulus(material, material)
+
+
+def check_output_file(path: str, what: str) -> Path:
+    """Refuse (InvalidInputError, exit 3) an output file that names a directory or lies under a file.
+
+    Checked before anything is computed, so a long solve does not end in a failed write.
+    """
+    target = Path(path)
+    if target.is_dir():
+        raise InvalidInputError(f"{what} {path!r} is a directory: give a file name")
+    for parent in target.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise InvalidInputError(f"{what} {path!r}: {str(parent)!r} is a file, not a folder")
+            if not os.access(parent, os.W_OK):
+                raise InvalidInputError(f"{what} {path!r}: the folder {str(parent)!r} is not writable")
+            break
+    return target
+
+
+def write_text_atomic(path: str | Path, text: str, what: str) -> Path:
+    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename.
+
+    A failure (disk full, permissions) leaves no partial file at ``path`` and raises
+    InvalidInputError naming the path and the reason (exit 3).
+    """
+    target = check_output_file(str(path), what)
+    tmp_name = None
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(
+            "w", dir=target.parent, prefix=f".{target.name}.", suffix=".tmp", delete=False, encoding="utf-8"
+        ) as fh:
+            tmp_name = fh.name
+            fh.write(text)
+        os.replace(tmp_name, target)
+        tmp_name = None
+    except OSError as exc:
+        raise InvalidInputError(f"{what}: cannot write {str(target)!r}: {exc.strerror or exc}") from exc
+    finally:
+        if tmp_name is not None:
+            Path(tmp_name).unlink(missing_ok=True)
+    return target
 
 
 def print_json(obj) -> None:

@@ -11,12 +11,15 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
+import sys
+import warnings
+from dataclasses import replace
 
-from ..errors import InvalidInputError
+from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
+from ..geometry.gap import solve_wheel_rail
 from ..results import RESULT_COLUMNS
-from ..units import parse_length, parse_ratio
-from .common import format_table, print_json
+from ..units import parse_quantity, parse_ratio, parse_values
+from .common import failure_status, format_table, print_json
 
 COLUMNS = [
     ("shift_mm", "shift [mm]", "+.2f"),
@@ -32,17 +35,32 @@ COLUMNS = [
 ]
 
 
+#: Defaults of the wheel/rail options (railway units as typed on the command line). The
+#: options themselves default to None, so that a quadratic solve can refuse them when given.
+WHEEL_RAIL_DEFAULTS = {"wheel_radius": "460", "inclination": "1/40", "roll": "0", "gauge": "1435"}
+#: The wheel/rail-only options of ``tcontact solve``: (attribute, option).
+WHEEL_RAIL_ONLY = (
+    ("shift", "--shift"),
+    ("wheel_radius", "--wheel-radius"),
+    ("inclination", "--inclination"),
+    ("roll", "--roll"),
+    ("gauge", "--gauge"),
+    ("rail_file_inclination", "--rail-file-inclination"),
+    ("load_component", "--load-component"),
+)
+
+
 def add_wheel_rail_arguments(p: argparse.ArgumentParser, *, shift_help: str) -> None:
-    """--wheel/--rail/--shift/--wheel-radius/--inclination/--roll/--gauge/--max-clearance."""
+    """--wheel/--rail/--shift/--wheel-radius/--inclination/--roll/--gauge/--rail-file-inclination."""
     p.add_argument("--wheel", help="wheel profile: s1002 or a file (.prw, .csv, .ban)")
     p.add_argument(
         "--rail", help="rail profile: uic60 (60e1), uic60-en13674, 60e2 or a file (.prr, .csv, .ban)"
     )
     p.add_argument("--shift", help=shift_help)
-    p.add_argument("--wheel-radius", default="460", help="nominal wheel radius (default 460 mm)")
-    p.add_argument("--inclination", default="1/40", help="rail inclination (default 1/40)")
-    p.add_argument("--roll", default="0", help="wheel roll angle in rad, + lifts the field side (default 0)")
-    p.add_argument("--gauge", default="1435", help="track gauge at 14 mm below the top (default 1435 mm)")
+    p.add_argument("--wheel-radius", help="nominal wheel radius (default 460 mm)")
+    p.add_argument("--inclination", help="rail inclination (default 1/40)")
+    p.add_argument("--roll", help="wheel roll angle, bare number in rad (or mrad, deg), + lifts the field side (default 0)")
+    p.add_argument("--gauge", help="track gauge at 14 mm below the top (default 1435 mm)")
     p.add_argument(
         "--rail-file-inclination",
         default=None,
@@ -50,14 +68,18 @@ def add_wheel_rail_arguments(p: argparse.ArgumentParser, *, shift_help: str) -> 
     )
 
 
-def allow_negative_ranges(p: argparse.ArgumentParser) -> None:
-    """Let option values such as ``-10:10:1``, ``-5,0,5`` or ``-3mm`` through as values, not options.
+def option(args: argparse.Namespace, name: str) -> str:
+    """The text of a wheel/rail option as given, else its default (:data:`WHEEL_RAIL_DEFAULTS`)."""
+    value = getattr(args, name, None)
+    return WHEEL_RAIL_DEFAULTS[name] if value is None else value
 
-    argparse takes a leading '-' for an option unless the token looks like a negative number
-    (its private ``_negative_number_matcher``); widen that to ranges and lists of numbers.
-    """
-    if hasattr(p, "_negative_number_matcher"):
-        p._negative_number_matcher = re.compile(r"^-\.?\d[\d.:,eE+-]*(mm|cm|um|m)?$")
+
+def profile_path_check(text: str, what: str) -> None:
+    """A directory given as a profile is named as one (the reader would call it an unknown name)."""
+    from pathlib import Path
+
+    if Path(text).is_dir():
+        raise InvalidInputError(f"{what} {text!r} is a directory: give a profile file or a built-in name")
 
 
 def profiles_from(args: argparse.Namespace):
@@ -66,10 +88,12 @@ def profiles_from(args: argparse.Namespace):
 
     if not args.wheel or not args.rail:
         raise InvalidInputError("give both --wheel and --rail (e.g. --wheel s1002 --rail uic60)")
+    profile_path_check(args.wheel, "--wheel")
+    profile_path_check(args.rail, "--rail")
     wheel = load_profile(args.wheel, "wheel")
     rail_options = {}
     if args.rail_file_inclination:
-        rail_options["inclination"] = parse_ratio(args.rail_file_inclination)
+        rail_options["inclination"] = parse_ratio(args.rail_file_inclination, "--rail-file-inclination")
     rail = load_profile(args.rail, "rail", **rail_options)
     return wheel, rail
 
@@ -78,16 +102,12 @@ def installation_from(args: argparse.Namespace, shift: float = 0.0):
     """:class:`Installation` from the wheel/rail options (shift in m)."""
     from ..geometry.installation import Installation
 
-    try:
-        roll = float(args.roll)
-    except ValueError as exc:
-        raise InvalidInputError(f"--roll {args.roll!r} is not a number (rad)") from exc
     return Installation(
-        inclination=parse_ratio(args.inclination),
-        gauge=parse_length(args.gauge),
-        wheel_radius=parse_length(args.wheel_radius),
+        inclination=parse_ratio(option(args, "inclination"), "--inclination"),
+        gauge=parse_quantity(option(args, "gauge"), "length", "--gauge"),
+        wheel_radius=parse_quantity(option(args, "wheel_radius"), "length", "--wheel-radius"),
         shift=shift,
-        roll=roll,
+        roll=parse_quantity(option(args, "roll"), "angle", "--roll"),
     )
 
 
@@ -105,17 +125,21 @@ def add_parser(subparsers) -> None:
         "--max-clearance", default=None, help="list only points with at most this clearance (e.g. 1mm)"
     )
     p.add_argument("--json", action="store_true", help="one JSON object per shift and contact point")
-    allow_negative_ranges(p)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import NoContactError
-    from ..geometry.search import contact_search, shift_range
+    from ..geometry.search import contact_search
 
     wheel, rail = profiles_from(args)
-    shifts = shift_range(args.shift or "0")
-    max_clearance = parse_length(args.max_clearance) if args.max_clearance else math.inf
+    shifts = parse_values(args.shift or "0", "length", "--shift")
+    max_clearance = math.inf
+    if args.max_clearance is not None:
+        max_clearance = parse_quantity(args.max_clearance, "length", "--max-clearance")
+        if max_clearance < 0.0:
+            raise InvalidInputError(
+                f"--max-clearance {args.max_clearance} must be >= 0 (the touching point has clearance 0)"
+            )
     rows = []
     status = 0
     for shift in shifts:
@@ -153,56 +177,93 @@ SOLVE_COLUMNS = [
 
 def add_wheel_rail_solve_arguments(p: argparse.ArgumentParser) -> None:
     """The wheel/rail options of ``tcontact solve`` (used instead of --rx/--ry)."""
-    allow_negative_ranges(p)  # --shift -3mm
     group = p.add_argument_group("wheel/rail (instead of --rx/--ry)")
     add_wheel_rail_arguments(group, shift_help="lateral shift of the wheel in mm, + towards the field side")
     group.add_argument(
         "--load-component",
         choices=("vertical", "normal"),
-        default="vertical",
         help="--load is the vertical wheel load Σ N cos γ (default) or the total normal force Σ N",
     )
 
 
-def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings) -> int:
-    """``tcontact solve --wheel ... --rail ... --shift MM``: one JSON object per patch, then the total."""
-    import warnings
+def refuse_wheel_rail_options(args: argparse.Namespace, *, quadratic: bool) -> None:
+    """UsageError (exit 2) for options the chosen problem cannot honour.
 
-    from ..errors import NotConvergedError
-    from ..geometry.gap import solve_wheel_rail
-    from .common import contact_modulus, si
+    A quadratic problem (--rx/--ry) refuses the wheel/rail options; a wheel/rail problem
+    refuses --rx/--ry (its curvatures come from the profiles).
+    """
+    if quadratic:
+        given = [opt for name, opt in WHEEL_RAIL_ONLY if getattr(args, name, None) is not None]
+        if given:
+            raise UsageError(f"{', '.join(given)} only apply to wheel/rail problems: give --wheel and --rail")
+        return
+    given = [opt for name, opt in (("rx", "--rx"), ("ry", "--ry")) if getattr(args, name, None) is not None]
+    if given:
+        raise UsageError(
+            f"{', '.join(given)} cannot be combined with --wheel/--rail: the profiles give the curvatures"
+        )
+
+
+def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings, strips: dict) -> int:
+    """``tcontact solve --wheel ... --rail ... --shift MM``: one row per patch and method, then the total.
+
+    ``strips``: per-method options from --strips. A patch that did not converge is printed
+    with ``converged: false`` and gives exit status 4; a method that fails (exit 3) does not
+    hide the rows of the others.
+    """
+    from .common import contact_modulus, positive, si
 
     wheel, rail = profiles_from(args)
-    shift = parse_length(args.shift) if args.shift is not None else 0.0
+    shift = si(args.shift, "length", "--shift") if args.shift is not None else 0.0
     installation = installation_from(args, shift)
     e_star = contact_modulus(args)
-    load = si(args.load, "force")
+    load = positive(args.load, "force", "--load")
+    # An unconverged patch is a result to report, not an exception that would drop it.
+    settings = replace(settings, allow_unconverged=True)
     rows = []
     status = 0
     for method in methods:
         try:
-            result = solve_wheel_rail(
-                wheel, rail, installation, load=load, e_star=e_star, method=method,
-                load_component=args.load_component, settings=settings if method == "grid" else None,
-            )
-        except NotConvergedError as exc:
-            if getattr(exc, "result", None) is None:
+            with warnings.catch_warnings():
+                warnings.filterwarnings("ignore", message="the grid solver did not converge", category=RuntimeWarning)
+                result = solve_wheel_rail(
+                    wheel, rail, installation, load=load, e_star=e_star, method=method,
+                    load_component=args.load_component or "vertical",
+                    settings=settings if method == "grid" else None, **strips.get(method, {}),
+                )
+        except (InvalidInputError, NoContactError, DomainTooSmallError, NotConvergedError) as exc:
+            if len(methods) == 1:
                 raise
-            warnings.warn(str(exc), RuntimeWarning, stacklevel=1)
-            status = 4
+            status = failure_status(status, exc)
+            print(f"tcontact: error: {method}: {exc}", file=sys.stderr)
+            rows.append({"patch": None, "method": method, "error": str(exc)})
             continue
-        rows += result.records()
-    if args.json:
+        records = result.records()
+        for r in records:
+            if r.get("converged") is False:
+                status = status or 4
+                print(
+                    f"tcontact: {method}, patch {r['patch']}: did not converge (relative change "
+                    f"{r['residual']:.3g} after {r['iterations']} iterations; raise --max-iter or --tol)",
+                    file=sys.stderr,
+                )
+        rows += records
+    print_wheel_rail_rows(rows, args.json)
+    return status
+
+
+def print_wheel_rail_rows(rows: list[dict], as_json: bool) -> None:
+    """JSON lines, or the table of patches and one line per method total."""
+    if as_json:
         for row in rows:
             print_json(row)
-    else:
-        patches = [r for r in rows if r["patch"] != "total"]
-        print(format_table(patches, SOLVE_COLUMNS))
-        for r in rows:
-            if r["patch"] == "total":
-                print(
-                    f"{r['method']}: {r['patches']} patch(es), Σ N = {r['normal_force_N']:.6g} N, "
-                    f"vertical {r['vertical_force_N']:.6g} N, lateral {r['lateral_force_N']:.6g} N, "
-                    f"vertical approach {r['vertical_approach_mm']:.5f} mm (shift {r['shift_mm']:+g} mm)"
-                )
-    return status
+        return
+    patches = [r for r in rows if r["patch"] not in ("total", None)]
+    print(format_table(patches, SOLVE_COLUMNS))
+    for r in rows:
+        if r["patch"] == "total":
+            print(
+                f"{r['method']}: {r['patches']} patch(es), Σ N = {r['normal_force_N']:.6g} N, "
+                f"vertical {r['vertical_force_N']:.6g} N, lateral {r['lateral_force_N']:.6g} N, "
+                f"vertical approach {r['vertical_approach_mm']:.5f} mm (shift {r['shift_mm']:+g} mm)"
+            )

@@ -6,7 +6,7 @@ import argparse
 
 from ..normal.hertz import curvatures_from_radii, hertz_result
 from ..results import RESULT_COLUMNS, result_record
-from .common import add_material_arguments, contact_modulus, format_table, print_json, si
+from .common import BARE_UNITS, add_material_arguments, contact_modulus, format_table, positive, print_json
 
 COLUMNS = [("method", "method", ""), *RESULT_COLUMNS[:6]]
 
@@ -15,11 +15,13 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "hertz",
         help="Hertz contact ellipse (exact; --table adds the paper's tabulated variant)",
-        description="Hertz solution for the gap h = x²/(2 rx) + y²/(2 ry). Bare numbers: mm, N, MPa.",
+        description=f"Hertz solution for the gap h = x²/(2 rx) + y²/(2 ry). Units: {BARE_UNITS}.",
     )
-    p.add_argument("--rx", required=True, help="relative radius along x (rolling), e.g. 460 or 460mm")
-    p.add_argument("--ry", required=True, help="relative radius along y (lateral), e.g. 300")
-    p.add_argument("--load", required=True, help="normal force, e.g. 100kN")
+    p.add_argument("--rx", required=True, help="relative radius along x (rolling) in mm, e.g. 460 or 0.46m")
+    p.add_argument("--ry", required=True, help="relative radius along y (lateral) in mm, e.g. 300")
+    p.add_argument(
+        "--load", required=True, help="normal force; a bare number is N (80 is 80 N), e.g. 100kN or 1e5"
+    )
     add_material_arguments(p)
     p.add_argument("--table", action="store_true", help="also the paper's tabulated α/β variant")
     p.add_argument("--json", action="store_true", help="print one JSON object per method")
@@ -27,8 +29,8 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    A, B = curvatures_from_radii(si(args.rx, "length"), si(args.ry, "length"))
-    load = si(args.load, "force")
+    A, B = curvatures_from_radii(positive(args.rx, "length", "--rx"), positive(args.ry, "length", "--ry"))
+    load = positive(args.load, "force", "--load")
     e_star = contact_modulus(args)
     results = [hertz_result(A, B, load, e_star)]
     if args.table:

@@ -1,35 +1,70 @@
 """``tcontact solve``: one normal contact problem with one or several methods.
 
-Quadratic (Hertzian) gap from ``--rx/--ry``. Prints a table with units, or with ``--json``
-one JSON object per method (and patch) in railway units.
+Quadratic (Hertzian) gap from ``--rx/--ry``, or a wheel/rail patch set from
+``--wheel/--rail/--shift`` (:mod:`tcontact.cli.geometry`). Prints a table with units, or with
+``--json`` one JSON object per method (and patch) in railway units.
+
+Every option is honoured by the problem it is given for, or refused (exit 2): ``--rx`` with
+``--wheel``, ``--shift`` without it, ``--strips`` with no strip method, grid options with no
+grid method. When one method of several fails, the others are still printed and the exit
+status says so (3 invalid input, else 4 not converged).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import warnings
 
-from ..errors import InvalidInputError, NotConvergedError
+from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
 from ..gaps import QuadraticGap
 from ..normal.grid import GridSettings
 from ..normal.methods import NormalProblem, available_methods, solve
 from ..results import RESULT_COLUMNS, result_record
-from ..viz.recording import SolveRecorder, add_recording_arguments, problem_inputs, recording_from_args
-from .common import add_material_arguments, contact_modulus, format_table, print_json, si
-from .geometry import add_wheel_rail_solve_arguments, run_wheel_rail_solve
+from ..viz.recording import (
+    SolveRecorder,
+    add_recording_arguments,
+    problem_inputs,
+    recording_from_args,
+    recording_requested,
+)
+from .common import (
+    BARE_UNITS,
+    add_material_arguments,
+    check_output_file,
+    contact_modulus,
+    failure_status,
+    format_table,
+    positive,
+    print_json,
+)
+from .geometry import add_wheel_rail_solve_arguments, refuse_wheel_rail_options, run_wheel_rail_solve
 
 COLUMNS = [("method", "method", ""), *RESULT_COLUMNS]
+
+#: Loosest grid tolerance that is still called converged: at 1e-3 the relative pressure
+#: change per iteration bounds p_max and area errors well below the percent level; looser
+#: stops (e.g. 10) end after one iteration tens of percent off.
+MAX_TOLERANCE = 1e-3
+DEFAULT_TOLERANCE = 1e-8
+DEFAULT_MAX_ITERATIONS = 2000
+STRIP_METHODS = ("strip", "kp", "kpec")
 
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "solve",
         help="solve a normal contact problem (grid solver by default)",
-        description="Normal contact of the gap h = x²/(2 rx) + y²/(2 ry). Bare numbers: mm, N, MPa.",
+        description=(
+            "Normal contact of the gap h = x²/(2 rx) + y²/(2 ry), or of a wheel on a rail "
+            f"(--wheel/--rail/--shift). Units: {BARE_UNITS}; a suffix overrides (100kN, 0.1mm)."
+        ),
     )
-    p.add_argument("--rx", help="relative radius along x (rolling), e.g. 460")
-    p.add_argument("--ry", help="relative radius along y (lateral), e.g. 300")
-    p.add_argument("--load", required=True, help="normal force, e.g. 100kN")
+    p.add_argument("--rx", help="relative radius along x (rolling) in mm, e.g. 460 or 0.46m")
+    p.add_argument("--ry", help="relative radius along y (lateral) in mm, e.g. 300")
+    p.add_argument(
+        "--load", required=True, help="normal force; a bare number is N (80 is 80 N), e.g. 100kN or 1e5"
+    )
     add_material_arguments(p)
     p.add_argument(
         "--method",
@@ -37,10 +72,14 @@ def add_parser(subparsers) -> None:
         help="method(s), comma separated: " + ", ".join(available_methods()) + " (default grid)",
     )
     cells = p.add_mutually_exclusive_group()
-    cells.add_argument("--cell", help="grid cell size, e.g. 0.1mm")
+    cells.add_argument("--cell", help="grid cell size, e.g. 0.1mm (a bare number is mm)")
     cells.add_argument("--cells", type=int, help="number of grid cells along the longer side")
-    p.add_argument("--tol", type=float, default=1e-8, help="grid stopping tolerance (default 1e-8)")
-    p.add_argument("--max-iter", type=int, default=2000, help="grid iteration limit (default 2000)")
+    p.add_argument(
+        "--tol",
+        type=float,
+        help=f"grid stopping tolerance, at most {MAX_TOLERANCE:g} (default {DEFAULT_TOLERANCE:g})",
+    )
+    p.add_argument("--max-iter", type=int, help=f"grid iteration limit (default {DEFAULT_MAX_ITERATIONS})")
     p.add_argument(
         "--strips", type=int, help="number of strips of the strip, kp and kpec methods (default 31, 61, 61)"
     )
@@ -50,10 +89,43 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
+def methods_from(args: argparse.Namespace) -> list[str]:
+    """The --method list; refuses unknown, repeated and empty names."""
+    methods = [m.strip() for m in args.method.split(",")]
+    if not any(methods):
+        raise InvalidInputError(f"--method {args.method!r} names no method; available: {', '.join(available_methods())}")
+    known = available_methods()
+    for m in methods:
+        if m not in known:
+            raise InvalidInputError(f"--method: unknown method {m!r}; available: {', '.join(known)}")
+    if len(set(methods)) != len(methods):
+        raise InvalidInputError(f"--method {args.method!r} names a method twice")
+    return methods
+
+
+def refuse_unused_options(args: argparse.Namespace, methods: list[str]) -> None:
+    """Options that none of the chosen methods reads are refused (UsageError, exit 2)."""
+    grid_options = [name for name, value in (("--cell", args.cell), ("--cells", args.cells), ("--tol", args.tol),
+                                             ("--max-iter", args.max_iter)) if value is not None]
+    if grid_options and "grid" not in methods:
+        raise UsageError(f"{', '.join(grid_options)} only apply to the grid method: add grid to --method")
+    if args.strips is not None and not set(STRIP_METHODS) & set(methods):
+        raise UsageError(f"--strips only applies to the methods {', '.join(STRIP_METHODS)}: add one to --method")
+
+
 def grid_settings(args: argparse.Namespace) -> GridSettings:
-    """Grid settings from --cell/--cells/--tol/--max-iter."""
-    cell = si(args.cell, "length") if args.cell else None
-    return GridSettings(cell=cell, cells=args.cells, tolerance=args.tol, max_iterations=args.max_iter)
+    """Grid settings from --cell/--cells/--tol/--max-iter (tolerance at most MAX_TOLERANCE)."""
+    tolerance = DEFAULT_TOLERANCE if args.tol is None else args.tol
+    if not tolerance <= MAX_TOLERANCE:
+        raise InvalidInputError(
+            f"--tol {tolerance:g} is looser than {MAX_TOLERANCE:g}: a solve stopped there cannot be "
+            "called converged; give a tolerance from 1e-12 to 1e-3"
+        )
+    cell = positive(args.cell, "length", "--cell") if args.cell else None
+    max_iterations = DEFAULT_MAX_ITERATIONS if args.max_iter is None else args.max_iter
+    if max_iterations < 1:
+        raise InvalidInputError(f"--max-iter {max_iterations} must be >= 1")
+    return GridSettings(cell=cell, cells=args.cells, tolerance=tolerance, max_iterations=max_iterations)
 
 
 def strip_options(args: argparse.Namespace) -> dict:
@@ -62,35 +134,40 @@ def strip_options(args: argparse.Namespace) -> dict:
         return {}
     if args.strips < 3:
         raise InvalidInputError(f"--strips {args.strips} must be an integer >= 3")
-    return {m: {"strips": args.strips} for m in ("strip", "kp", "kpec")}
-
-
-def methods_from(args: argparse.Namespace) -> list[str]:
-    methods = [m.strip() for m in args.method.split(",") if m.strip()]
-    known = available_methods()
-    for m in methods:
-        if m not in known:
-            raise InvalidInputError(f"unknown method {m!r}; available: {', '.join(known)}")
-    return methods
+    return {m: {"strips": args.strips} for m in STRIP_METHODS}
 
 
 def run(args: argparse.Namespace) -> int:
+    methods = methods_from(args)
+    refuse_unused_options(args, methods)
+    settings = grid_settings(args)
+    strips = strip_options(args)
+    if args.rrd:
+        check_output_file(args.rrd, "--rrd")
     if args.wheel or args.rail:
+        refuse_wheel_rail_options(args, quadratic=False)
+        if recording_requested(args):
+            raise UsageError("--rrd, --connect and --serve record quadratic problems only, not --wheel/--rail")
         # Wheel/rail geometry (tcontact.cli.geometry): one result per contact patch.
-        return run_wheel_rail_solve(args, methods_from(args), grid_settings(args))
+        return run_wheel_rail_solve(args, methods, settings, strips)
+    refuse_wheel_rail_options(args, quadratic=True)
     if args.rx is None or args.ry is None:
-        raise InvalidInputError("give --rx and --ry (mm), or --wheel/--rail/--shift, for the gap")
-    gap = QuadraticGap(si(args.rx, "length"), si(args.ry, "length"))
+        raise InvalidInputError("give --rx and --ry (mm), or --wheel and --rail (and --shift), for the gap")
+    gap = QuadraticGap(positive(args.rx, "length", "--rx"), positive(args.ry, "length", "--ry"))
     problem = NormalProblem(
         gap=gap,
         e_star=contact_modulus(args),
-        load=si(args.load, "force"),
+        load=positive(args.load, "force", "--load"),
         curvatures=gap.curvatures,
-        options={"grid": {"settings": grid_settings(args)}, **strip_options(args)},
+        options={"grid": {"settings": settings}, **strips},
     )
+    return solve_quadratic(args, problem, methods)
+
+
+def solve_quadratic(args: argparse.Namespace, problem: NormalProblem, methods: list[str]) -> int:
+    """Solve ``problem`` with each method, record if asked, print the rows; the exit status."""
     rows = []
     status = 0
-    methods = methods_from(args)
     with recording_from_args(args) as rec:
         recorder = SolveRecorder.from_args(rec, args)
         for method in methods:
@@ -100,15 +177,27 @@ def run(args: argparse.Namespace) -> int:
                 except NotConvergedError as exc:
                     if exc.result is None:
                         raise
-                    result, status = exc.result, 4
-                    warnings.warn(str(exc), RuntimeWarning, stacklevel=1)
+                    result, status = exc.result, failure_status(status, exc)
+                    warnings.warn(f"{method}: {exc}", RuntimeWarning, stacklevel=1)
+                except (InvalidInputError, DomainTooSmallError, NoContactError) as exc:
+                    if len(methods) == 1:
+                        raise
+                    status = failure_status(status, exc)
+                    print(f"tcontact: error: {method}: {exc}", file=sys.stderr)
+                    rows.append({"method": method, "error": str(exc)})
+                    continue
             rows.append(result_record(result))
-            recorder.add(result, gap=gap)
+            recorder.add(result, gap=problem.gap)
         recorder.finish(problem_inputs(problem))
         # Print before leaving the block: --serve keeps serving there.
-        if args.json:
-            for row in rows:
-                print_json(row)
-        else:
-            print(format_table(rows, COLUMNS), flush=True)
+        print_rows(rows, args.json)
     return status
+
+
+def print_rows(rows: list[dict], as_json: bool) -> None:
+    """JSON lines (failed methods as {"method", "error"}) or the table of the methods that succeeded."""
+    if as_json:
+        for row in rows:
+            print_json(row)
+    else:
+        print(format_table([r for r in rows if "error" not in r], COLUMNS), flush=True)

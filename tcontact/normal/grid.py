@@ -101,10 +101,16 @@ class GridSettings:
                     f"{MIN_CELLS_PER_AXIS} to {MAX_CELLS_PER_AXIS} per axis"
                 )
         require_finite_positive("tolerance", self.tolerance, "-")
-        if self.margin < 1.0:
-            raise InvalidInputError(f"margin = {self.margin} must be >= 1 (window over patch)")
-        if self.max_iterations < 1:
-            raise InvalidInputError(f"max_iterations = {self.max_iterations} must be >= 1")
+        if not (math.isfinite(self.margin) and self.margin >= 1.0):
+            raise InvalidInputError(f"margin = {self.margin} must be a finite number >= 1 (window over patch)")
+        if not (math.isfinite(self.enlarge_factor) and self.enlarge_factor > 1.0):
+            raise InvalidInputError(f"enlarge_factor = {self.enlarge_factor} must be a finite number > 1")
+        # Counts must be integers: 1.5 iterations or -1 enlargements have no meaning.
+        for name, low in (("max_iterations", 1), ("max_enlargements", 0), ("default_cells_per_semi_axis", 2),
+                          ("min_cells_across", 0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+                raise InvalidInputError(f"{name} = {value!r} must be an integer >= {low}")
 
 
 @dataclass(frozen=True)
@@ -399,6 +405,13 @@ def solve_grid(
     start = time.perf_counter()  # after the one-time kernel compilation: wall times exclude JIT
 
     if window is None:
+        if not callable(getattr(gap, "window", None)) or (
+            load is None and not callable(getattr(gap, "load_for_approach", None))
+        ):
+            raise InvalidInputError(
+                "the gap gives no window(load, e_star, margin) (and, under approach control, no "
+                "load_for_approach): pass window=Window(x_min, x_max, y_min, y_max) [m]"
+            )
         sizing_load = load if load is not None else gap.load_for_approach(approach, e_star)
         window = gap.window(sizing_load, e_star, settings.margin)
     dx, dy = cell_size(window, settings)

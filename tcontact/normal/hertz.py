@@ -125,8 +125,15 @@ def eccentricity_from_ratio(ratio: float) -> float:
         k, e = ellipk(m), ellipe(m)
         return (e / (1.0 - m) - k) / (k - e) - ratio
 
-    # The ratio grows monotonically from 1 (m → 0) to ∞ (m → 1).
-    m = brentq(residual, 1e-8, 1.0 - 1e-16, xtol=1e-300, rtol=1e-15, maxiter=500)
+    # The ratio grows monotonically from 1 (m → 0) to ∞ (m → 1); at the upper end of the
+    # bracket, m = 1 − 1e-16 (within a few ulps of 1), it is about 4.8e14.
+    upper = 1.0 - 1e-16
+    if residual(upper) < 0.0:
+        raise InvalidInputError(
+            f"curvature ratio B/A = {ratio:g} is beyond what double precision resolves "
+            f"(at most {residual(upper) + ratio:.3g}): the ellipse is a line contact"
+        )
+    m = brentq(residual, 1e-8, upper, xtol=1e-300, rtol=1e-15, maxiter=500)
     return math.sqrt(m)
 
 
@@ -154,11 +161,24 @@ def hertz_exact(A: float, B: float, load: float, e_star: float) -> HertzSolution
         # Johnson eq. 4.28 rearranged: a³ = 3Q(K − E)/(2π E* A' e²), A' the smaller curvature.
         a = (3.0 * load * k_minus_e_over_m / (2.0 * math.pi * e_star * small)) ** (1.0 / 3.0)
         b = a * math.sqrt(1.0 - m)
+    _check_representable(a, b, load)
     p0 = 3.0 * load / (2.0 * math.pi * a * b)
     approach = p0 * b * k / e_star
     major = "x" if A <= B else "y"
     sx, sy = (a, b) if major == "x" else (b, a)
     return HertzSolution(sx, sy, p0, math.pi * a * b, approach, e, major, load, "hertz")
+
+
+def _check_representable(a: float, b: float, load: float) -> None:
+    """Refuse inputs whose ellipse over- or underflows double precision (semi-axes a, b [m])."""
+    area = math.pi * a * b
+    if not (math.isfinite(a) and math.isfinite(b) and 0.0 < area < math.inf) or not math.isfinite(
+        3.0 * load / (2.0 * area)
+    ):
+        raise InvalidInputError(
+            f"the Hertz ellipse of load {load:g} N has semi-axes {a:g} × {b:g} m, beyond double precision: "
+            "give radii, load and modulus of physical size"
+        )
 
 
 def hertz_coefficients_table(delta_deg: float) -> tuple[float, float]:
@@ -186,6 +206,7 @@ def hertz_tabulated(A: float, B: float, load: float, e_star: float) -> HertzSolu
     alpha, beta = hertz_coefficients_table(delta)
     c = (3.0 * load / (4.0 * e_star * (A + B))) ** (1.0 / 3.0)
     a, b = alpha * c, beta * c
+    _check_representable(a, b, load)
     major = "x" if A <= B else "y"
     sx, sy = (a, b) if major == "x" else (b, a)
     e = math.sqrt(max(0.0, 1.0 - (b / a) ** 2))
