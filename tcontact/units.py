@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
-from decimal import Decimal, InvalidOperation
+from decimal import ROUND_FLOOR, Decimal, InvalidOperation
 
 from .errors import InvalidInputError
 
@@ -178,9 +178,11 @@ def _expand_range(text: str, qkind: QuantityKind, what: str) -> list[float]:
         raise InvalidInputError(f"{what}: range {text!r} needs a step > 0")
     if stop < start:
         raise InvalidInputError(f"{what}: range {text!r} needs STOP >= START (give the smaller value first)")
-    count = int((stop - start) // step) + 1
-    if count > MAX_RANGE_VALUES:
-        raise InvalidInputError(f"{what}: range {text!r} gives {count} values, more than {MAX_RANGE_VALUES}")
+    # Plain division first: the integer division of a huge span (0:1e308:1) overflows Decimal.
+    span = (stop - start) / step
+    if span >= MAX_RANGE_VALUES:
+        raise InvalidInputError(f"{what}: range {text!r} gives {float(span) + 1:.6g} values, more than {MAX_RANGE_VALUES}")
+    count = int(span.to_integral_value(rounding=ROUND_FLOOR)) + 1
     return [_to_si(start + i * step, unit, qkind, what, text) for i in range(count)]
 
 

@@ -110,8 +110,15 @@ def error(message: object) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    # Taichi's own deprecation notices (raised when it is imported) are not the user's business.
-    warnings.filterwarnings("ignore", category=DeprecationWarning, message=".*getdefaultlocale")
+    """Run ``tcontact ARGV``; the exit status. Warning filters are restored on return (in-process callers)."""
+    with warnings.catch_warnings():
+        # Taichi's own deprecation notices (raised when it is imported) are not the user's business.
+        warnings.filterwarnings("ignore", category=DeprecationWarning, message=".*getdefaultlocale")
+        return run_command(argv)
+
+
+def run_command(argv: list[str] | None) -> int:
+    """Parse ``argv`` (exit 2 on usage errors), run the subcommand, map tcontact's errors to exit statuses."""
     parser = build_parser()
     argv = arch_first(join_negative_values(list(sys.argv[1:] if argv is None else argv)))
     args = parser.parse_args(argv)  # exits 2 on usage errors

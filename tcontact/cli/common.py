@@ -123,6 +123,11 @@ def _clean(obj):
     return obj
 
 
+def mark_unconverged(rows: Sequence[dict]) -> list[dict]:
+    """Table rows with ``method`` shown as ``grid (not converged)`` where ``converged`` is False."""
+    return [{**r, "method": f"{r['method']} (not converged)"} if r.get("converged") is False else r for r in rows]
+
+
 def format_table(rows: Sequence[dict], columns: Sequence[tuple[str, str, str]]) -> str:
     """Plain-text table. ``columns``: (key, header with unit, format spec)."""
     headers = [h for _, h, _ in columns]

@@ -19,7 +19,7 @@ from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, Not
 from ..geometry.gap import solve_wheel_rail
 from ..results import RESULT_COLUMNS
 from ..units import parse_quantity, parse_ratio, parse_values
-from .common import failure_status, format_table, print_json
+from .common import failure_status, format_table, mark_unconverged, print_json
 
 COLUMNS = [
     ("shift_mm", "shift [mm]", "+.2f"),
@@ -259,7 +259,7 @@ def print_wheel_rail_rows(rows: list[dict], as_json: bool) -> None:
             print_json(row)
         return
     patches = [r for r in rows if r["patch"] not in ("total", None)]
-    print(format_table(patches, SOLVE_COLUMNS))
+    print(format_table(mark_unconverged(patches), SOLVE_COLUMNS))
     for r in rows:
         if r["patch"] == "total":
             print(

@@ -35,6 +35,7 @@ from .common import (
     contact_modulus,
     failure_status,
     format_table,
+    mark_unconverged,
     positive,
     print_json,
 )
@@ -178,7 +179,7 @@ def solve_quadratic(args: argparse.Namespace, problem: NormalProblem, methods: l
                     if exc.result is None:
                         raise
                     result, status = exc.result, failure_status(status, exc)
-                    warnings.warn(f"{method}: {exc}", RuntimeWarning, stacklevel=1)
+                    print(f"tcontact: {method}: {exc}", file=sys.stderr)
                 except (InvalidInputError, DomainTooSmallError, NoContactError) as exc:
                     if len(methods) == 1:
                         raise
@@ -200,4 +201,4 @@ def print_rows(rows: list[dict], as_json: bool) -> None:
         for row in rows:
             print_json(row)
     else:
-        print(format_table([r for r in rows if "error" not in r], COLUMNS), flush=True)
+        print(format_table(mark_unconverged([r for r in rows if "error" not in r]), COLUMNS), flush=True)

@@ -451,7 +451,9 @@ def solve_grid(
                 f"no cell is in contact on the {grid.shape[1]} × {grid.shape[0]} grid: "
                 "the approach or load is too small for the cell size"
             )
-        if not _touches_edge(mask):
+        # An unconverged pressure says nothing about the domain: report the iteration limit
+        # (NotConvergedError below) rather than enlarging for a transient edge contact.
+        if not _touches_edge(mask) or not state.converged:
             break
         if attempt == settings.max_enlargements:
             raise DomainTooSmallError(

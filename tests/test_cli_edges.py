@@ -1,0 +1,175 @@
+"""Odd input at the command line and the API ends in a defined exit status, never a traceback.
+
+Each case here was a traceback or an exit 0 with nothing meaningful before (issue 11).
+Runs ``tcontact.cli.main`` in this process.
+"""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from tcontact.cli import main
+
+QUAD = ["--rx", "460", "--ry", "300", "--load", "100kN"]
+
+
+@pytest.fixture
+def cli(capsys):
+    def _run(*args):
+        try:
+            code = main(list(args))
+        except SystemExit as exc:
+            code = exc.code
+        out = capsys.readouterr()
+        rows = [json.loads(line) for line in out.out.splitlines() if line.startswith("{")]
+        return SimpleNamespace(returncode=code, stdout=out.out, stderr=out.err, rows=rows)
+
+    return _run
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        # B/A = 1e15 lies beyond the eccentricity double precision resolves (≈ 4.8e14).
+        (["hertz", "--rx", "1e15", "--ry", "1", "--load", "100kN"], "curvature ratio"),
+        (["hertz", "--rx", "1e-250", "--ry", "1e-250", "--load", "1e-250"], "beyond double precision"),
+        (["hertz", "--rx", "460", "--ry", "300", "--load", "7e307", "--json"], "beyond double precision"),
+        (["hertz", "--rx", "460", "--ry", "300", "--load", "7e307", "--table"], "beyond double precision"),
+        (["geometry", "--wheel", "s1002", "--rail", "uic60", "--shift=inf:1e308"], "--shift"),
+        (["geometry", "--wheel", "s1002", "--rail", "uic60", "--shift", "0:1e308:1"], "more than"),
+        (["geometry", "--wheel", "s1002", "--rail", "uic60", "--max-clearance", "-1"], "--max-clearance"),
+        (["solve", *QUAD, "--method", ","], "names no method"),
+        (["solve", *QUAD, "--method", "hertz,hertz"], "twice"),
+        (["solve", *QUAD, "--tol", "10"], "cannot be called converged"),
+        (["solve", *QUAD, "--tol", "nan"], "tolerance"),
+        (["solve", *QUAD, "--max-iter", "0"], "--max-iter"),
+        (["solve", "--rx", "460", "--ry", "300", "--load", "-5kN"], "--load -5kN must be > 0"),
+        (["solve", "--rx", "460", "--ry", "300", "--load", "-5"], "--load -5 must be > 0"),
+        (["solve", *QUAD, "--young", "-1"], "--young"),
+        (["solve", *QUAD, "--poisson", "x"], "--poisson"),
+        (["hertz", "--rx", "460", "--ry", "300", "--load", "1kn"], "case-sensitive"),
+        (["--arch", "vulkan", "hertz", *QUAD], "64-bit float"),
+        (["hertz", *QUAD, "--arch", "metal"], "64-bit float"),
+    ],
+)
+def test_odd_input_exits_3_with_a_message(cli, args, needle):
+    out = cli(*args)
+    assert out.returncode == 3, (out.returncode, out.stderr)
+    assert needle in out.stderr and "Traceback" not in out.stderr
+    assert out.stdout == ""
+
+
+def test_a_directory_as_profile_says_so(cli, tmp_path):
+    out = cli("geometry", "--wheel", str(tmp_path), "--rail", "uic60")
+    assert out.returncode == 3 and "is a directory" in out.stderr
+
+
+def test_one_failed_method_keeps_the_other_rows(cli):
+    # A 1e-6 mm cell on a ~18 mm window exceeds the grid's cell limit; both Hertz variants still run.
+    args = ["solve", *QUAD, "--method", "hertz,hertz-table,grid", "--cell", "1e-6mm"]
+    table = cli(*args)
+    assert table.returncode == 3 and "grid:" in table.stderr and "the limit is" in table.stderr
+    assert "hertz" in table.stdout and "hertz-table" in table.stdout
+    rows = cli(*args, "--json").rows
+    assert [r["method"] for r in rows] == ["hertz", "hertz-table", "grid"]
+    assert rows[0]["p_max_MPa"] > 0 and "error" in rows[2]
+
+
+def test_closed_pipe_is_quiet(cli, monkeypatch):
+    class ClosedPipe:
+        def write(self, text):
+            raise BrokenPipeError(errno.EPIPE, "Broken pipe")
+
+        def flush(self):
+            raise BrokenPipeError(errno.EPIPE, "Broken pipe")
+
+    monkeypatch.setattr("sys.stdout", ClosedPipe())
+    code = main(["hertz", *QUAD, "--json"])
+    assert code == 141  # 128 + SIGPIPE, as a shell reports a writer killed by a closed pipe
+
+
+@pytest.mark.parametrize("command", ["solve", "geometry"])
+def test_ctrl_c_exits_130_quietly(cli, monkeypatch, command):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    if command == "solve":
+        monkeypatch.setattr("tcontact.cli.solve.solve", interrupted)
+        out = cli("solve", *QUAD, "--method", "hertz")
+    else:
+        monkeypatch.setattr("tcontact.geometry.search.contact_search", interrupted)
+        out = cli("geometry", "--wheel", "s1002", "--rail", "uic60")
+    assert out.returncode == 130
+    assert out.stderr.strip() == "tcontact: interrupted"
+
+
+def test_backend_refuses_archs_without_f64_and_warns_on_cuda_fallback():
+    from tcontact.backend import check_backend, requested_arch
+    from tcontact.errors import InvalidInputError
+
+    for name in ("vulkan", "metal"):
+        with pytest.raises(InvalidInputError, match="f64"):
+            requested_arch(name)
+    # "gpu" may resolve to Vulkan (it does on a machine without CUDA but with a Vulkan driver).
+    with pytest.raises(InvalidInputError, match="started on vulkan"):
+        check_backend("gpu", "vulkan")
+    with pytest.warns(RuntimeWarning, match="CUDA is not available"):
+        check_backend("cuda", "x64")
+    check_backend("cpu", "x64")  # no warning, no error
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("max_enlargements", -1), ("max_iterations", 1.5), ("max_iterations", True), ("default_cells_per_semi_axis", 0),
+     ("enlarge_factor", 1.0), ("margin", float("inf"))],
+)
+def test_grid_settings_refuse_meaningless_counts(field, value):
+    from tcontact.errors import InvalidInputError
+    from tcontact.normal.grid import GridSettings
+
+    with pytest.raises(InvalidInputError, match=field):
+        GridSettings(**{field: value})
+
+
+def test_a_plain_callable_gap_needs_a_window(taichi_cpu, e_star):
+    from tcontact.errors import InvalidInputError
+    from tcontact.gaps import Window
+    from tcontact.normal.grid import GridSettings, solve_grid
+
+    def gap(x, y):
+        return (x * x + y * y) / (2 * 0.3)
+
+    with pytest.raises(InvalidInputError, match="window"):
+        solve_grid(gap, e_star, load=1e3)
+    # With a window it solves: R = 0.3 m, Q = 1 kN gives a Hertz radius of 1.5 mm, inside ±4 mm.
+    res = solve_grid(gap, e_star, load=1e3, window=Window(-4e-3, 4e-3, -4e-3, 4e-3),
+                     settings=GridSettings(cells=32, tolerance=1e-6))
+    assert res.summary.normal_force == pytest.approx(1e3, rel=1e-6)
+    assert np.isfinite(res.summary.p_max)
+
+
+def test_output_files_are_written_whole_or_not_at_all(tmp_path, monkeypatch):
+    from tcontact.cli.common import write_text_atomic
+    from tcontact.errors import InvalidInputError
+
+    target = write_text_atomic(tmp_path / "sub" / "rows.csv", "a,b\n1,2\n", "--csv")
+    assert target.read_text() == "a,b\n1,2\n"
+    with pytest.raises(InvalidInputError, match="is a directory"):
+        write_text_atomic(tmp_path, "x", "--csv")
+    with pytest.raises(InvalidInputError, match="is a file, not a folder"):
+        write_text_atomic(target / "x.csv", "x", "--csv")
+
+    def full_disk(src, dst):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr("tcontact.cli.common.os.replace", full_disk)
+    with pytest.raises(InvalidInputError, match="No space left") as info:
+        write_text_atomic(tmp_path / "new.csv", "x", "--csv")
+    assert str(tmp_path / "new.csv") in str(info.value)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sub"]  # neither the file nor a temporary
