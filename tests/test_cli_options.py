@@ -220,6 +220,9 @@ def test_view_options(cli, tmp_path):
     assert "--web-viewer" in web.stdout
     missing = cli("view", str(tmp_path / "none.rrd"))
     assert missing.returncode == 3 and "does not exist" in missing.stderr
+    folder = tmp_path / "d.rrd"
+    folder.mkdir()
+    assert "is a directory" in cli("view", str(folder)).stderr
     other = tmp_path / "a.txt"
     other.write_text("x")
     assert cli("view", str(other)).returncode == 3

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..errors import InvalidInputError, NotConvergedError
 from ..materials import Material, combined_modulus
-from ..units import parse_quantity
+from ..units import KINDS, parse_quantity
 
 #: What a bare number on the command line means, for the help texts.
 BARE_UNITS = "a bare number is mm, N or MPa"
@@ -31,7 +31,8 @@ def positive(text: str, kind: str, what: str) -> float:
     """A quantity that must be > 0 (a load, a radius, a cell size), in SI."""
     value = si(text, kind, what)
     if not value > 0.0:
-        raise InvalidInputError(f"{what} {text} must be > 0")
+        unit = KINDS[kind].default_unit
+        raise InvalidInputError(f"{what} {text} must be > 0 (a {KINDS[kind].name} in {unit} or with a unit)")
     return value
 
 

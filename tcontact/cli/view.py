@@ -47,6 +47,8 @@ def viewer_command(path: Path, web: bool) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     path = Path(args.path)
+    if path.is_dir():
+        raise InvalidInputError(f"recording {str(path)!r} is a directory: give the .rrd file")
     if not path.is_file():
         raise InvalidInputError(f"recording {str(path)!r} does not exist (write one with --rrd PATH)")
     if path.suffix != ".rrd":
