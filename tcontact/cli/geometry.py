@@ -14,6 +14,7 @@ import math
 import sys
 import warnings
 from dataclasses import replace
+from pathlib import Path
 
 from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
 from ..geometry.gap import solve_wheel_rail
@@ -76,8 +77,6 @@ def option(args: argparse.Namespace, name: str) -> str:
 
 def profile_path_check(text: str, what: str) -> None:
     """A directory given as a profile is named as one (the reader would call it an unknown name)."""
-    from pathlib import Path
-
     if Path(text).is_dir():
         raise InvalidInputError(f"{what} {text!r} is a directory: give a profile file or a built-in name")
 
