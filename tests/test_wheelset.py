@@ -185,3 +185,27 @@ def test_cli_rail_file_inclination_changes_the_geometry(capsys):
         unlined = json.loads(capsys.readouterr().out.splitlines()[0])
     # Un-inclining the stored rail turns its head by 25 mrad: the contact point moves on the rail.
     assert abs(unlined["y_rail_mm"] - plain["y_rail_mm"]) > 0.5
+
+
+@pytest.mark.parametrize(
+    "option, value",
+    [("--gauge", "1440"), ("--flange-back", "1355"), ("--wheel-radius", "400"), ("--inclination", "1/20"),
+     ("--young", "1e5MPa"), ("--poisson", "0.4"), ("--y", "-2")],
+)
+def test_cli_every_geometry_and_material_option_changes_the_result(option, value, capsys):
+    base = ["wheelset", "--y", "1", "--yaw", "2mrad", "--fz", "10kN", "--side", "right", "--method", "hertz", "--json"]
+    assert main(base) == 0
+    before = json.loads(capsys.readouterr().out.splitlines()[0])
+    assert main([*base, option, value]) == 0
+    after = json.loads(capsys.readouterr().out.splitlines()[0])
+    changed = [k for k in ("p_max_MPa", "area_mm2", "y_rail_mm", "x_contact_mm") if after[k] != pytest.approx(before[k])]
+    assert changed, f"{option} {value} did not change the result"
+
+
+def test_cli_cell_sets_the_grid(capsys):
+    base = ["wheelset", "--y", "1", "--fz", "10kN", "--side", "right", "--json"]
+    cells = []
+    for cell in ("0.4mm", "0.2mm"):
+        assert main([*base, "--cell", cell]) == 0
+        cells.append(json.loads(capsys.readouterr().out.splitlines()[0]))
+    assert [c["cell_mm"][0] for c in cells] == pytest.approx([0.4, 0.2])
