@@ -64,7 +64,7 @@ class TangentialSettings:
     poisson_ratio: float = STEEL.poisson_ratio
     tolerance: float = 1e-6
     max_steps: int = 5000
-    inner_iterations: int = 2
+    inner_iterations: int = 8
     anderson_memory: int = 8
     cells_per_semi_axis: int = 16
     flexibility: str = "three"

@@ -83,3 +83,15 @@ def tangential_rows(normal: ContactResult, row: dict, request, settings: Tangent
 def material_settings(young_modulus: float, poisson_ratio: float) -> TangentialSettings:
     """Settings for two bodies of one material: G = E/(2(1 + ν)) [Pa], ν."""
     return TangentialSettings(shear_modulus=young_modulus / (2.0 * (1.0 + poisson_ratio)), poisson_ratio=poisson_ratio)
+
+
+#: Table columns of the tangential keys: (key, header with unit, format spec).
+TANGENTIAL_COLUMNS: tuple[tuple[str, str, str], ...] = (
+    ("tangential_method", "tangential", ""),
+    ("fx_N", "Fx [N]", ".6g"),
+    ("fy_N", "Fy [N]", ".6g"),
+    ("mz_Nmm", "Mz [N·mm]", ".6g"),
+    ("adhesion_area_mm2", "adhesion [mm²]", ".3f"),
+    ("slip_area_mm2", "slip [mm²]", ".3f"),
+    ("tangential_iterations", "t-its", "d"),
+)
