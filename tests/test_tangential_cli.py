@@ -7,7 +7,9 @@ import sys
 import pytest
 
 from tcontact import STEEL, combined_modulus, hertz_exact
+from tcontact.errors import InvalidInputError
 from tcontact.tangential import TangentialSettings, solve_tangential
+from tcontact.tangential.records import parse_tangential_request
 
 KEYS = {
     "creepage_long", "creepage_lat", "spin_per_mm", "fx_N", "fy_N", "mz_Nmm", "adhesion_area_mm2",
@@ -35,17 +37,29 @@ def test_fastsim_row_has_the_tangential_keys_in_railway_units():
     assert 0 < row["adhesion_area_mm2"] < area
 
 
+def test_bad_tangential_option_exits_3_with_its_name():
+    out = tcontact("solve", "--rx", "460", "--ry", "300", "--load", "100kN", "--method", "hertz",
+                   "--creepage", "1e-3,0", "--friction", "0.3", "--tangential", "carter")
+    assert out.returncode == 3
+    assert "--tangential 'carter' must be exact, fastsim or both" in out.stderr
+
+
 @pytest.mark.parametrize(
-    "extra, message",
+    "texts, message",
     [
-        (("--friction", "0.3"), "--friction needs"),
-        (("--creepage", "1e-3", "--friction", "0.3"), "two numbers"),
-        (("--creepage", "1e-3,0", "--friction", "0.3", "--tangential", "carter"), "exact, fastsim or both"),
-        (("--creepage", "1e-3,0", "--spin", "1e-5/km", "--friction", "0.3"), "--spin"),
-        (("--creepage", "1e-3,0"), "needs --friction"),
+        ((None, None, "0.3", None), "--friction needs"),
+        (("1e-3", None, "0.3", None), "two numbers"),
+        (("1e-3,0", "1e-5/km", "0.3", None), "--spin"),
+        (("1e-3,0", None, None, None), "needs --friction"),
+        (("1e-3,0", None, "abc", None), "--friction 'abc'"),
     ],
 )
-def test_bad_tangential_options_exit_3(extra, message):
-    out = tcontact("solve", "--rx", "460", "--ry", "300", "--load", "100kN", "--method", "hertz", *extra)
-    assert out.returncode == 3
-    assert message in out.stderr
+def test_tangential_option_texts_are_checked(texts, message):
+    with pytest.raises(InvalidInputError, match=message):
+        parse_tangential_request(*texts)
+
+
+def test_spin_units():
+    assert parse_tangential_request(None, "1e-5/mm", "0.3", "both")[0].phi == pytest.approx(1e-2, rel=1e-12)
+    assert parse_tangential_request(None, "1e-5", "0.3", None)[0].phi == pytest.approx(1e-2, rel=1e-12)
+    assert parse_tangential_request(None, "0.01/m", "0.3", None)[2] == ["exact"]
