@@ -218,3 +218,18 @@ def test_import_does_not_initialise_taichi():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/", check=True)
     assert out.stdout.split()[-2:] == ["None", "True"]
+
+
+@pytest.mark.parametrize("method, creep", [("fastsim", (-3e-3, 2e-3, 2.0)), ("exact", (1e-3, 5e-4, 0.5))])
+def test_prescribed_forces_recover_the_creepages_that_produced_them(method, creep):
+    from tcontact.tangential.forces import solve_for_forces
+
+    normal = hertz_exact(1 / 0.92, 1 / 0.6, 1e5, E_STAR).to_result()
+    st = TangentialSettings(cells_per_semi_axis=6)
+    forward = solve_tangential(normal, creep, 0.3, method, st)
+    back = solve_for_forces(normal, (forward.fx, forward.fy), spin=creep[2], friction=0.3, method=method,
+                            settings=st, tolerance=1e-7)
+    assert back.converged
+    assert (back.result.creepage.xi, back.result.creepage.eta) == pytest.approx(creep[:2], rel=1e-4)
+    with pytest.raises(InvalidInputError, match="below μN"):
+        solve_for_forces(normal, (0.31 * 1e5, 0.0), friction=0.3, method=method, settings=st)
