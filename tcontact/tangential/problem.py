@@ -1,6 +1,6 @@
 """Inputs and results of the tangential (rolling) contact problem, and the patch grid.
 
-Conventions (Kalker 1990, as in CONTACT): x is the rolling direction, y lateral in the
+Conventions (Kalker 1990 for the rigid slip and the signs of his coefficients): x is the rolling direction, y lateral in the
 contact plane; the contact patch moves in +x over both bodies, so the material flows through
 it towards −x and the leading edge is at the largest x. Creepages ξ, η [-] and spin φ [1/m]
 give the rigid slip w = (ξ − φ y, η + φ x), with (x, y) the coordinates of the normal result
