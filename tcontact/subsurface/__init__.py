@@ -1,0 +1,21 @@
+"""Stresses and displacements below the surface of a loaded half-space.
+
+:func:`stresses` sums Love's closed form over the cells of a pressure field at any points;
+:func:`block_stresses` gives the whole grid at a list of depths by DC-FFT; :mod:`.peaks`
+reduces a block to its maxima and depth profiles; :mod:`.hertz_axis` holds the closed-form
+stresses on the axis of an elliptical Hertz contact. SI units (m, Pa).
+"""
+
+from .block import SubsurfaceBlock, block_stresses
+from .point import SubsurfaceStress, stresses
+from .rectangle import COMPONENTS, rectangle_displacement, rectangle_stress
+
+__all__ = [
+    "COMPONENTS",
+    "SubsurfaceBlock",
+    "SubsurfaceStress",
+    "block_stresses",
+    "rectangle_displacement",
+    "rectangle_stress",
+    "stresses",
+]
