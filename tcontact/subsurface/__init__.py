@@ -7,15 +7,23 @@ stresses on the axis of an elliptical Hertz contact. SI units (m, Pa).
 """
 
 from .block import SubsurfaceBlock, block_stresses
+from .hertz_axis import hertz_axis_stress
+from .peaks import StressPeak, SubsurfacePeaks, block_peaks, depth_profile, subsurface_peaks
 from .point import SubsurfaceStress, stresses
 from .rectangle import COMPONENTS, rectangle_displacement, rectangle_stress
 
 __all__ = [
     "COMPONENTS",
     "SubsurfaceBlock",
+    "StressPeak",
+    "SubsurfacePeaks",
     "SubsurfaceStress",
+    "block_peaks",
     "block_stresses",
+    "depth_profile",
+    "hertz_axis_stress",
     "rectangle_displacement",
     "rectangle_stress",
     "stresses",
+    "subsurface_peaks",
 ]
