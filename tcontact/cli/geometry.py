@@ -15,6 +15,7 @@ import re
 
 from ..errors import InvalidInputError
 from ..results import RESULT_COLUMNS
+from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..units import parse_length, parse_ratio
 from .common import format_table, print_json
 
@@ -191,13 +192,17 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings)
             warnings.warn(str(exc), RuntimeWarning, stacklevel=1)
             status = 4
             continue
-        rows += result.records()
+        records = result.records()
+        if getattr(args, "subsurface", False):
+            for row, patch_result in zip(records, result.results):
+                row.update(subsurface_record(patch_result, parse_depths(args.depth), float(args.poisson)))
+        rows += records
     if args.json:
         for row in rows:
             print_json(row)
     else:
         patches = [r for r in rows if r["patch"] != "total"]
-        print(format_table(patches, SOLVE_COLUMNS))
+        print(format_table(patches, SOLVE_COLUMNS + list(SUBSURFACE_COLUMNS) * getattr(args, "subsurface", False)))
         for r in rows:
             if r["patch"] == "total":
                 print(

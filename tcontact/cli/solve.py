@@ -7,6 +7,7 @@ one JSON object per method (and patch) in railway units.
 from __future__ import annotations
 
 import argparse
+import sys
 import warnings
 
 from ..errors import InvalidInputError, NotConvergedError
@@ -14,6 +15,7 @@ from ..gaps import QuadraticGap
 from ..normal.grid import GridSettings
 from ..normal.methods import NormalProblem, available_methods, solve
 from ..results import RESULT_COLUMNS, result_record
+from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..viz.recording import SolveRecorder, add_recording_arguments, problem_inputs, recording_from_args
 from .common import add_material_arguments, contact_modulus, format_table, print_json, si
 from .geometry import add_wheel_rail_solve_arguments, run_wheel_rail_solve
@@ -45,6 +47,12 @@ def add_parser(subparsers) -> None:
         "--strips", type=int, help="number of strips of the strip, kp and kpec methods (default 31, 61, 61)"
     )
     p.add_argument("--json", action="store_true", help="print one JSON object per method")
+    p.add_argument(
+        "--subsurface",
+        action="store_true",
+        help="add the subsurface maxima (von Mises, Tresca with depths, orthogonal shear) to every row",
+    )
+    p.add_argument("--depth", help="depths below the surface for --subsurface (default 0:10:0.25mm)")
     add_recording_arguments(p)
     add_wheel_rail_solve_arguments(p)
     p.set_defaults(run=run)
@@ -75,6 +83,9 @@ def methods_from(args: argparse.Namespace) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.depth and not args.subsurface:
+        print("tcontact solve: --depth needs --subsurface", file=sys.stderr)
+        return 2
     if args.wheel or args.rail:
         # Wheel/rail geometry (tcontact.cli.geometry): one result per contact patch.
         return run_wheel_rail_solve(args, methods_from(args), grid_settings(args))
@@ -103,6 +114,8 @@ def run(args: argparse.Namespace) -> int:
                     result, status = exc.result, 4
                     warnings.warn(str(exc), RuntimeWarning, stacklevel=1)
             rows.append(result_record(result))
+            if args.subsurface:
+                rows[-1].update(subsurface_record(result, parse_depths(args.depth), float(args.poisson)))
             recorder.add(result, gap=gap)
         recorder.finish(problem_inputs(problem))
         # Print before leaving the block: --serve keeps serving there.
@@ -110,5 +123,5 @@ def run(args: argparse.Namespace) -> int:
             for row in rows:
                 print_json(row)
         else:
-            print(format_table(rows, COLUMNS), flush=True)
+            print(format_table(rows, COLUMNS + list(SUBSURFACE_COLUMNS) * args.subsurface), flush=True)
     return status

@@ -11,10 +11,12 @@ from .hertz_axis import hertz_axis_stress
 from .peaks import StressPeak, SubsurfacePeaks, block_peaks, depth_profile, subsurface_peaks
 from .point import SubsurfaceStress, stresses
 from .rectangle import COMPONENTS, rectangle_displacement, rectangle_stress
+from .summary import SUBSURFACE_COLUMNS, parse_depths, result_peaks, subsurface_record
 
 __all__ = [
     "COMPONENTS",
     "SubsurfaceBlock",
+    "SUBSURFACE_COLUMNS",
     "StressPeak",
     "SubsurfacePeaks",
     "SubsurfaceStress",
@@ -22,8 +24,11 @@ __all__ = [
     "block_stresses",
     "depth_profile",
     "hertz_axis_stress",
+    "parse_depths",
     "rectangle_displacement",
     "rectangle_stress",
     "stresses",
     "subsurface_peaks",
+    "subsurface_record",
+    "result_peaks",
 ]
