@@ -68,10 +68,20 @@ def love_stress_wrapped(
     nu: REAL,
 ):
     """out[c, j, i]: stress component c at offset (ox, oy)[j, i] and depth z [m] from unit
-    pressure on the dx × dy cell centred at the origin [Pa/Pa]; ν = ``nu``."""
+    pressure on the dx × dy cell centred at the origin [Pa/Pa]; ν = ``nu``.
+
+    ``ox``, ``oy`` are the wrap-around offsets (tcontact.halfspace.kernel_convolution.
+    wrapped_offsets). The field is evaluated on the quadrant of non-negative offsets only and
+    mirrored with each component's parity (σxx, σyy, σzz even in x and y; τyz odd in y, τxz
+    odd in x, τxy odd in both): a quarter of the transcendental work.
+    """
     a = 0.5 * dx
     b = 0.5 * dy
-    for j, i in ti.ndrange(ox.shape[0], ox.shape[1]):
+    ly = ox.shape[0]
+    lx = ox.shape[1]
+    px = ti.Vector([1.0, 1.0, 1.0, 1.0, -1.0, -1.0], dt=REAL)
+    py = ti.Vector([1.0, 1.0, 1.0, -1.0, 1.0, -1.0], dt=REAL)
+    for j, i in ti.ndrange(ly // 2 + 1, lx // 2 + 1):
         x = ox[j, i]
         y = oy[j, i]
         s = (
@@ -79,9 +89,20 @@ def love_stress_wrapped(
             - _corner(x - a, y + b, z, nu)
             - _corner(x + a, y - b, z, nu)
             + _corner(x - a, y - b, z, nu)
-        )
+        ) / (2.0 * PI)
+        # the mirror index holds offset −o only where it lies in the negative half
+        jm = ly - j
+        im = lx - i
+        has_jm = j > 0 and 2 * jm > ly
+        has_im = i > 0 and 2 * im > lx
         for c in ti.static(range(6)):
-            out[c, j, i] = s[c] / (2.0 * PI)
+            out[c, j, i] = s[c]
+            if has_jm:
+                out[c, jm, i] = py[c] * s[c]
+            if has_im:
+                out[c, j, im] = px[c] * s[c]
+            if has_jm and has_im:
+                out[c, jm, im] = px[c] * py[c] * s[c]
 
 
 @ti.kernel
