@@ -6,7 +6,7 @@
 
 Load: Hertz's ellipsoidal pressure (p0 = 1 GPa, b/a = 0.75) sampled on an n × n grid whose
 window is 1.25× the ellipse. Per size: the block's wall time (Taichi kernels warmed up first)
-for all cells × depths; the point sum's time on a sample of cell centres at all depths, and
+and CPU time (all threads) for all cells × depths; the point sum's time on a sample of cell centres at all depths, and
 its time extrapolated to all cells (the sum costs the same per point); the largest
 difference of von Mises, Tresca and τxz between the two on the sample, relative to p0.
 """
@@ -110,16 +110,19 @@ def main() -> None:
         return wheel_rail()
     depths = np.linspace(0.0, 10.8e-3, args.depths)
     print(f"machine {platform.node()} {platform.machine()}, numpy {np.__version__}, {args.depths} depths\n")
-    header = "| n | loaded cells | block [s] | point sum, sample [s] | point sum, all (extrapolated) [s] | ratio | max Δ / p0 |"
+    header = (
+        "| n | loaded cells | block wall [s] | block CPU [s] | point sum, sample, wall [s] | "
+        "point sum, all (extrapolated) [s] | ratio | max Δ / p0 |"
+    )
     print(header)
     print("|" + "---|" * (header.count("|") - 1))
     block_stresses(hertz_field(16), depths[:2], NU)  # warm-up (JIT)
     rng = np.random.default_rng(0)
     for n in (int(s) for s in args.sizes.split(",")):
         field = hertz_field(n)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         blk = block_stresses(field, depths, NU, keep_components=False)
-        t_block = time.perf_counter() - t0
+        t_block, c_block = time.perf_counter() - t0, time.process_time() - c0
         jj, ii = rng.integers(0, n, args.sample), rng.integers(0, n, args.sample)
         pts = np.column_stack(
             [np.tile(field.x[ii], depths.size), np.tile(field.y[jj], depths.size), np.repeat(depths, args.sample)]
@@ -132,7 +135,7 @@ def main() -> None:
         got = np.stack([blk.von_mises[:, jj, ii], blk.tresca[:, jj, ii], blk.tau_xz[:, jj, ii]], -1).reshape(-1, 3)
         delta = np.abs(got - ref).max() / field.pressure.max()
         print(
-            f"| {n} | {int(field.contact.sum())} | {t_block:.2f} | {t_sample:.2f} | {t_all:.0f} | "
+            f"| {n} | {int(field.contact.sum())} | {t_block:.2f} | {c_block:.2f} | {t_sample:.2f} | {t_all:.0f} | "
             f"{t_all / t_block:.0f}× | {delta:.1e} |",
             flush=True,
         )
