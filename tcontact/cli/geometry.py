@@ -19,6 +19,7 @@ from pathlib import Path
 from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
 from ..geometry.gap import solve_wheel_rail
 from ..results import RESULT_COLUMNS
+from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..units import parse_quantity, parse_ratio, parse_values
 from .common import failure_status, format_table, mark_unconverged, print_json
 
@@ -246,19 +247,23 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings,
                     f"{r['residual']:.3g} after {r['iterations']} iterations; raise --max-iter or --tol)",
                     file=sys.stderr,
                 )
+        if getattr(args, "subsurface", False):
+            for row, patch_result in zip(records, result.results):
+                row.update(subsurface_record(patch_result, parse_depths(args.depth), float(args.poisson)))
         rows += records
-    print_wheel_rail_rows(rows, args.json)
+    extra = list(SUBSURFACE_COLUMNS) if getattr(args, "subsurface", False) else []
+    print_wheel_rail_rows(rows, args.json, SOLVE_COLUMNS + extra)
     return status
 
 
-def print_wheel_rail_rows(rows: list[dict], as_json: bool) -> None:
-    """JSON lines, or the table of patches and one line per method total."""
+def print_wheel_rail_rows(rows: list[dict], as_json: bool, columns=None) -> None:
+    """JSON lines, or the table of patches (``columns``, default SOLVE_COLUMNS) and one line per method total."""
     if as_json:
         for row in rows:
             print_json(row)
         return
     patches = [r for r in rows if r["patch"] not in ("total", None)]
-    print(format_table(mark_unconverged(patches), SOLVE_COLUMNS))
+    print(format_table(mark_unconverged(patches), columns or SOLVE_COLUMNS))
     for r in rows:
         if r["patch"] == "total":
             print(

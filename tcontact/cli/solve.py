@@ -21,6 +21,7 @@ from ..gaps import QuadraticGap
 from ..normal.grid import GridSettings
 from ..normal.methods import NormalProblem, available_methods, solve
 from ..results import RESULT_COLUMNS, result_record
+from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..viz.recording import (
     SolveRecorder,
     add_recording_arguments,
@@ -85,6 +86,12 @@ def add_parser(subparsers) -> None:
         "--strips", type=int, help="number of strips of the strip, kp and kpec methods (default 31, 61, 61)"
     )
     p.add_argument("--json", action="store_true", help="print one JSON object per method")
+    p.add_argument(
+        "--subsurface",
+        action="store_true",
+        help="add the subsurface maxima (von Mises, Tresca with depths, orthogonal shear) to every row",
+    )
+    p.add_argument("--depth", help="depths below the surface for --subsurface (default 0:10:0.25mm)")
     add_recording_arguments(p)
     add_wheel_rail_solve_arguments(p)
     p.set_defaults(run=run)
@@ -139,6 +146,8 @@ def strip_options(args: argparse.Namespace) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.depth and not args.subsurface:
+        raise UsageError("--depth needs --subsurface")
     methods = methods_from(args)
     refuse_unused_options(args, methods)
     settings = grid_settings(args)
@@ -188,17 +197,20 @@ def solve_quadratic(args: argparse.Namespace, problem: NormalProblem, methods: l
                     rows.append({"method": method, "error": str(exc)})
                     continue
             rows.append(result_record(result))
+            if args.subsurface:
+                rows[-1].update(subsurface_record(result, parse_depths(args.depth), float(args.poisson)))
             recorder.add(result, gap=problem.gap)
         recorder.finish(problem_inputs(problem))
         # Print before leaving the block: --serve keeps serving there.
-        print_rows(rows, args.json)
+        print_rows(rows, args.json, COLUMNS + (list(SUBSURFACE_COLUMNS) if args.subsurface else []))
     return status
 
 
-def print_rows(rows: list[dict], as_json: bool) -> None:
-    """JSON lines (failed methods as {"method", "error"}) or the table of the methods that succeeded."""
+def print_rows(rows: list[dict], as_json: bool, columns=None) -> None:
+    """JSON lines (failed methods as {"method", "error"}) or the table (``columns``, default
+    COLUMNS) of the methods that succeeded."""
     if as_json:
         for row in rows:
             print_json(row)
     else:
-        print(format_table(mark_unconverged([r for r in rows if "error" not in r]), COLUMNS), flush=True)
+        print(format_table(mark_unconverged([r for r in rows if "error" not in r]), columns or COLUMNS), flush=True)
