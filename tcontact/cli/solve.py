@@ -21,6 +21,7 @@ from ..gaps import QuadraticGap
 from ..normal.grid import GridSettings
 from ..normal.methods import NormalProblem, available_methods, solve
 from ..results import RESULT_COLUMNS, result_record
+from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..tangential.records import TANGENTIAL_COLUMNS, material_settings, parse_tangential_request, tangential_rows
 from ..viz.recording import (
     SolveRecorder,
@@ -90,6 +91,12 @@ def add_parser(subparsers) -> None:
     p.add_argument("--friction", help="Coulomb friction coefficient μ of the tangential problem, e.g. 0.3")
     p.add_argument("--tangential", help="tangential method: exact (default), fastsim or both")
     p.add_argument("--json", action="store_true", help="print one JSON object per method")
+    p.add_argument(
+        "--subsurface",
+        action="store_true",
+        help="add the subsurface maxima (von Mises, Tresca with depths, orthogonal shear) to every row",
+    )
+    p.add_argument("--depth", help="depths below the surface for --subsurface (default 0:10:0.25mm)")
     add_recording_arguments(p)
     add_wheel_rail_solve_arguments(p)
     p.set_defaults(run=run)
@@ -144,6 +151,8 @@ def strip_options(args: argparse.Namespace) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.depth and not args.subsurface:
+        raise UsageError("--depth needs --subsurface")
     methods = methods_from(args)
     refuse_unused_options(args, methods)
     settings = grid_settings(args)
@@ -196,21 +205,25 @@ def solve_quadratic(args: argparse.Namespace, problem: NormalProblem, methods: l
                     print(f"tcontact: error: {method}: {exc}", file=sys.stderr)
                     rows.append({"method": method, "error": str(exc)})
                     continue
-            t_rows, t_status = tangential_rows(result, result_record(result), tangential, t_settings)
+            row = result_record(result)
+            if args.subsurface:
+                row.update(subsurface_record(result, parse_depths(args.depth), float(args.poisson)))
+            t_rows, t_status = tangential_rows(result, row, tangential, t_settings)
             rows.extend(t_rows)
             status = status or t_status
             recorder.add(result, gap=problem.gap)
         recorder.finish(problem_inputs(problem))
         # Print before leaving the block: --serve keeps serving there.
-        print_rows(rows, args.json)
+        extra = (list(SUBSURFACE_COLUMNS) if args.subsurface else []) + (list(TANGENTIAL_COLUMNS) if tangential else [])
+        print_rows(rows, args.json, COLUMNS + extra)
     return status
 
 
-def print_rows(rows: list[dict], as_json: bool) -> None:
-    """JSON lines (failed methods as {"method", "error"}) or the table of the methods that succeeded."""
+def print_rows(rows: list[dict], as_json: bool, columns=None) -> None:
+    """JSON lines (failed methods as {"method", "error"}) or the table (``columns``, default
+    COLUMNS) of the methods that succeeded."""
     if as_json:
         for row in rows:
             print_json(row)
     else:
-        columns = COLUMNS + list(TANGENTIAL_COLUMNS) if any("fx_N" in r for r in rows) else COLUMNS
-        print(format_table(mark_unconverged([r for r in rows if "error" not in r]), columns), flush=True)
+        print(format_table(mark_unconverged([r for r in rows if "error" not in r]), columns or COLUMNS), flush=True)
