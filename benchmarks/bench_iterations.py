@@ -44,7 +44,7 @@ def main() -> None:
     ap.add_argument("--sizes", default="128,256,512,1024,2048")
     ap.add_argument("--cases", default="hertz-460/300,s1002-uic60-shift0,s1002-uic60-shift3")
     ap.add_argument("--levels", type=int, default=0, help="multilevel start levels (0: automatic, the default)")
-    ap.add_argument("--preconditioner", default="fft", choices=["fft", "none"])
+    ap.add_argument("--preconditioner", default="fft32", choices=["fft32", "fft", "none"])
     args = ap.parse_args()
     print(f"levels {args.levels or 'automatic'}, preconditioner {args.preconditioner}, tol 1e-8")
     print("| case | N | cells | iterations | wall [s] | p_max [MPa] | area [mm²] | peak RSS [MiB] |")

@@ -1,12 +1,12 @@
 """Grid work of the non-periodic DC-FFT convolution (Liu, Wang & Liu, Wear 243, 2000).
 
-The transforms themselves are done outside (``tcontact.halfspace.transforms``, which also zero-pads);
-these kernels build the Love kernel in wrap-around order on the padded grid, multiply a
-spectrum by the (real) kernel spectrum, and crop and scale the result.
+The transforms themselves and the spectral product are done outside
+(``tcontact.halfspace.transforms``, which also zero-pads, and ``tcontact.halfspace.convolution``);
+these kernels build the Love kernel in wrap-around order on the padded grid and crop and
+scale a result (the solver's own kernels crop inside their first pass instead).
 
 Layouts: fields have shape (ny, nx) indexed [iy, ix]; padded buffers have shape
-(Ly, Lx) with Ly >= 2ny − 1, Lx >= 2nx − 1; spectra are complex (Ly, Lx//2 + 1) arrays viewed
-as float64 (Ly, 2·(Lx//2 + 1)), the kernel spectrum is real (Ly, Lx//2 + 1).
+(Ly, Lx) with Ly >= 2ny − 1, Lx >= 2nx − 1.
 """
 
 import taichi as ti
@@ -70,18 +70,11 @@ FIELD = ti.types.ndarray(dtype=REAL, ndim=2)
 
 
 @ti.kernel
-def multiply_spectrum(spectrum: FIELD, kernel_hat: FIELD):
-    """In place: complex spectrum (as interleaved re/im pairs) times the real kernel spectrum."""
-    for j in range(spectrum.shape[0]):
-        for i in range(kernel_hat.shape[1]):
-            k = kernel_hat[j, i]
-            spectrum[j, 2 * i] *= k
-            spectrum[j, 2 * i + 1] *= k
+def crop_from_padded(padded: ti.types.ndarray(ndim=2), dst: FIELD, scale: REAL):
+    """dst[iy, ix] = scale · padded[iy, ix] over the (ny, nx) corner of ``padded`` (ny', Lx >= nx).
 
-
-@ti.kernel
-def crop_from_padded(padded: ti.types.ndarray(dtype=REAL, ndim=2), dst: FIELD, scale: REAL):
-    """dst[iy, ix] = scale · padded[iy, ix] over the (ny, nx) corner of ``padded`` (ny', Lx >= nx)."""
+    ``padded`` may be float64 or float32 (one compiled instance per dtype).
+    """
     for iy in range(dst.shape[0]):
         for ix in range(dst.shape[1]):
             dst[iy, ix] = scale * padded[iy, ix]

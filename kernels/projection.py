@@ -8,6 +8,12 @@ Reductions are partitioned by rows: the outer loop over rows runs in parallel, e
 summed serially into ``partial[iy, j]`` (shape (ny, >= 4)), and the caller adds the rows up.
 That avoids contended atomics (measured 10–100× slower than ``np.dot`` here) and makes
 every sum independent of thread scheduling, so results are bit-for-bit reproducible.
+
+Each launch costs about 20 µs plus about 10 µs per ndarray argument on the CPU (measured with
+Taichi 1.7.4), which dominates small grids; so the work between two transforms is fused into
+as few kernels as the reductions allow, and the kernels that consume a convolution read its
+padded product (``padded``, shape (ny, Lx >= nx), float64 or float32) and crop and scale it
+in their own first pass. Arrays typed ``ANY`` may be float64 or float32.
 """
 
 import taichi as ti
@@ -15,6 +21,25 @@ import taichi as ti
 from .precision import REAL
 
 FIELD = ti.types.ndarray(dtype=REAL, ndim=2)
+ANY = ti.types.ndarray(ndim=2)
+
+
+@ti.kernel
+def gap_from_padded(padded: ANY, scale: REAL, h: FIELD, p: FIELD, u: FIELD, g: FIELD, offset: REAL, partial: FIELD):
+    """u = scale · padded (cropped); g = u + h − offset everywhere; per row: [0] Σ_c g, [1] |c|."""
+    for iy in range(g.shape[0]):
+        s0 = ti.cast(0.0, REAL)
+        s1 = ti.cast(0.0, REAL)
+        for ix in range(g.shape[1]):
+            uk = scale * padded[iy, ix]
+            u[iy, ix] = uk
+            gk = uk + h[iy, ix] - offset
+            g[iy, ix] = gk
+            if p[iy, ix] > 0.0:
+                s0 += gk
+                s1 += 1.0
+        partial[iy, 0] = s0
+        partial[iy, 1] = s1
 
 
 @ti.kernel
@@ -47,6 +72,22 @@ def shift_and_norm(g: FIELD, p: FIELD, shift: REAL, partial: FIELD):
 
 
 @ti.kernel
+def shift_norm_mask(g: FIELD, p: FIELD, shift: REAL, out: ANY, partial: FIELD):
+    """g −= shift everywhere; out = g on the contact set, 0 elsewhere; per row: [0] Σ_c g²."""
+    for iy in range(g.shape[0]):
+        s0 = ti.cast(0.0, REAL)
+        for ix in range(g.shape[1]):
+            gk = g[iy, ix] - shift
+            g[iy, ix] = gk
+            v = ti.cast(0.0, REAL)
+            if p[iy, ix] > 0.0:
+                s0 += gk * gk
+                v = gk
+            out[iy, ix] = v
+        partial[iy, 0] = s0
+
+
+@ti.kernel
 def update_direction(g: FIELD, p: FIELD, t: FIELD, beta: REAL):
     """t = g + β t on the contact set, 0 elsewhere."""
     for iy in range(t.shape[0]):
@@ -58,16 +99,17 @@ def update_direction(g: FIELD, p: FIELD, t: FIELD, beta: REAL):
 
 
 @ti.kernel
-def step_dots(r: FIELD, t: FIELD, g: FIELD, p: FIELD, partial: FIELD):
-    """Per row, over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
+def step_dots_from_padded(padded: ANY, scale: REAL, r: FIELD, t: FIELD, g: FIELD, p: FIELD, partial: FIELD):
+    """r = scale · padded (cropped: r = K t); per row, over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
     for iy in range(r.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
         s2 = ti.cast(0.0, REAL)
         s3 = ti.cast(0.0, REAL)
         for ix in range(r.shape[1]):
+            rk = scale * padded[iy, ix]
+            r[iy, ix] = rk
             if p[iy, ix] > 0.0:
-                rk = r[iy, ix]
                 tk = t[iy, ix]
                 s0 += rk
                 s1 += rk * tk
@@ -115,8 +157,14 @@ def update_pressure(p: FIELD, p_old: FIELD, g: FIELD, t: FIELD, tau: REAL, parti
 
 
 @ti.kernel
-def rescale_and_change(p: FIELD, p_old: FIELD, scale: REAL, partial: FIELD):
-    """p *= scale; per row: [0] Σ|p − p_old|, [1] Σ p."""
+def rescale_and_change(
+    p: FIELD, p_old: FIELD, scale: REAL, u: FIELD, r: FIELD, tau: REAL, move_u: ti.i32, partial: FIELD
+):
+    """p *= scale; per row: [0] Σ|p − p_old|, [1] Σ p. With ``move_u`` also u = scale·(u − τ r).
+
+    u = scale·(u − τ r) is the displacement of p = scale·(p − τ t) when no point was clipped
+    or re-entered (r = K t), which saves the transform pair of u = K p.
+    """
     for iy in range(p.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -125,29 +173,22 @@ def rescale_and_change(p: FIELD, p_old: FIELD, scale: REAL, partial: FIELD):
             p[iy, ix] = pk
             s0 += ti.abs(pk - p_old[iy, ix])
             s1 += pk
+            if move_u:
+                u[iy, ix] = scale * (u[iy, ix] - tau * r[iy, ix])
         partial[iy, 0] = s0
         partial[iy, 1] = s1
 
 
 @ti.kernel
-def masked_copy(g: FIELD, p: FIELD, out: FIELD):
-    """out = g on the contact set, 0 elsewhere."""
-    for iy in range(g.shape[0]):
-        for ix in range(g.shape[1]):
-            v = ti.cast(0.0, REAL)
-            if p[iy, ix] > 0.0:
-                v = g[iy, ix]
-            out[iy, ix] = v
-
-
-@ti.kernel
-def contact_sum(z: FIELD, p: FIELD, partial: FIELD):
-    """Per row: [0] Σ_c z."""
+def contact_sum_from_padded(padded: ANY, scale: REAL, p: FIELD, z: FIELD, partial: FIELD):
+    """z = scale · padded (cropped) everywhere; per row: [0] Σ_c z."""
     for iy in range(z.shape[0]):
         s0 = ti.cast(0.0, REAL)
         for ix in range(z.shape[1]):
+            zk = scale * padded[iy, ix]
+            z[iy, ix] = zk
             if p[iy, ix] > 0.0:
-                s0 += z[iy, ix]
+                s0 += zk
         partial[iy, 0] = s0
 
 
@@ -163,12 +204,3 @@ def center_on_contact(z: FIELD, p: FIELD, shift: REAL, g: FIELD, partial: FIELD)
                 s0 += v * g[iy, ix]
             z[iy, ix] = v
         partial[iy, 0] = s0
-
-
-@ti.kernel
-def update_displacement(u: FIELD, r: FIELD, tau: REAL, scale: REAL):
-    """u = scale·(u − τ r): the displacement of p = scale·(p − τ t) when no point was clipped
-    or re-entered (r = K t), which saves the transform pair of u = K p."""
-    for iy in range(u.shape[0]):
-        for ix in range(u.shape[1]):
-            u[iy, ix] = scale * (u[iy, ix] - tau * r[iy, ix])

@@ -23,9 +23,21 @@ def update_direction(g, p, t, beta):
     return np.where(p > 0, g + beta * t, 0.0)
 
 
-def step_dots(r, t, g, p):
+def gap_from_padded(padded, scale, h, p, offset):
+    u = scale * padded[:, : h.shape[1]]
+    g, sums = gap_and_mean(u, h, p, offset)
+    return u, g, sums
+
+
+def shift_norm_mask(g, p, shift):
+    g, sums = shift_and_norm(g, p, shift)
+    return g, np.where(p > 0, g, 0.0), sums
+
+
+def step_dots_from_padded(padded, scale, t, g, p):
+    r = scale * padded[:, : t.shape[1]]
     c = p > 0
-    return np.array([r[c].sum(), (r * t)[c].sum(), t[c].sum(), (g * t)[c].sum()])
+    return r, np.array([r[c].sum(), (r * t)[c].sum(), t[c].sum(), (g * t)[c].sum()])
 
 
 def update_pressure(p, g, t, tau):
@@ -38,17 +50,10 @@ def update_pressure(p, g, t, tau):
     return new, p.copy(), np.array([new.sum(), overlap.sum(), (new > 0).sum(), clipped.sum()])
 
 
-def update_displacement(u, r, tau, scale):
-    return scale * (u - tau * r)
-
-
-def rescale_and_change(p, p_old, scale):
+def rescale_and_change(p, p_old, scale, u, r, tau, move_u):
     q = p * scale
-    return q, np.array([np.abs(q - p_old).sum(), q.sum()])
-
-
-def multiply_spectrum(spectrum, kernel_hat):
-    return spectrum * kernel_hat
+    u = scale * (u - tau * r) if move_u else u
+    return q, u, np.array([np.abs(q - p_old).sum(), q.sum()])
 
 
 def love_kernel_wrapped(shape, dx, dy):
@@ -62,12 +67,9 @@ def love_kernel_wrapped(shape, dx, dy):
     return love_influence(ox[None, :] * dx, oy[:, None] * dy, dx, dy)
 
 
-def masked_copy(g, p):
-    return np.where(p > 0, g, 0.0)
-
-
-def contact_sum(z, p):
-    return np.array([z[p > 0].sum()])
+def contact_sum_from_padded(padded, scale, p):
+    z = scale * padded[:, : p.shape[1]]
+    return z, np.array([z[p > 0].sum()])
 
 
 def center_on_contact(z, p, shift, g):

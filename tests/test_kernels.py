@@ -4,7 +4,7 @@ import numpy as np
 import numpy_twins as twin
 import pytest
 from tcontact.kernels import projection
-from tcontact.kernels.convolution import crop_from_padded, love_kernel_wrapped, multiply_spectrum
+from tcontact.kernels.convolution import crop_from_padded, love_kernel_wrapped
 
 from tcontact.halfspace.transforms import padded_shape
 
@@ -56,13 +56,6 @@ def test_update_direction(fields):
     np.testing.assert_allclose(t, twin.update_direction(f["g"], f["p"], f["t"], 0.7), atol=1e-15)
 
 
-def test_step_dots(fields):
-    f = fields
-    part = partial_for(f["r"].shape)
-    projection.step_dots(f["r"], f["t"], f["g"], f["p"], part)
-    np.testing.assert_allclose(part.sum(axis=0), twin.step_dots(f["r"], f["t"], f["g"], f["p"]), rtol=1e-12, atol=1e-14)
-
-
 def test_update_pressure(fields):
     f = fields
     p = f["p"].copy()
@@ -74,32 +67,6 @@ def test_update_pressure(fields):
     np.testing.assert_array_equal(p_old, old)
     np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-13)
     assert (p >= 0).all()
-
-
-def test_update_displacement(fields):
-    f = fields
-    u = f["u"].copy()
-    projection.update_displacement(u, f["r"], 0.3, 1.7)
-    np.testing.assert_allclose(u, twin.update_displacement(f["u"], f["r"], 0.3, 1.7), rtol=1e-14, atol=1e-15)
-
-
-def test_rescale_and_change(fields):
-    f = fields
-    p = f["p"].copy()
-    part = partial_for(p.shape)
-    projection.rescale_and_change(p, f["h"], 1.5, part)
-    q, sums = twin.rescale_and_change(f["p"], f["h"], 1.5)
-    np.testing.assert_allclose(p, q, atol=1e-15)
-    np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13)
-
-
-def test_multiply_spectrum(taichi_cpu):
-    rng = np.random.default_rng(3)
-    spec = rng.normal(size=(6, 5)) + 1j * rng.normal(size=(6, 5))
-    khat = rng.normal(size=(6, 5))
-    out = spec.copy()
-    multiply_spectrum(out.view(np.float64), khat)
-    np.testing.assert_allclose(out, twin.multiply_spectrum(spec, khat), rtol=1e-15)
 
 
 def test_crop_from_padded(taichi_cpu):
@@ -119,20 +86,6 @@ def test_love_kernel_wrapped(ny, nx, dx, dy, taichi_cpu):
     np.testing.assert_allclose(out, ref, rtol=1e-13, atol=1e-15 * dx)
 
 
-def test_masked_copy(fields):
-    f = fields
-    out = np.full_like(f["g"], np.nan)
-    projection.masked_copy(f["g"], f["p"], out)
-    np.testing.assert_array_equal(out, twin.masked_copy(f["g"], f["p"]))
-
-
-def test_contact_sum(fields):
-    f = fields
-    part = partial_for(f["g"].shape)
-    projection.contact_sum(f["g"], f["p"], part)
-    np.testing.assert_allclose(part[:, 0].sum(), twin.contact_sum(f["g"], f["p"])[0], rtol=1e-13, atol=1e-15)
-
-
 def test_center_on_contact(fields):
     f = fields
     z = f["r"].copy()
@@ -141,3 +94,79 @@ def test_center_on_contact(fields):
     ref, sums = twin.center_on_contact(f["r"], f["p"], 0.2, f["g"])
     np.testing.assert_allclose(z, ref, atol=1e-15)
     np.testing.assert_allclose(part[:, 0].sum(), sums[0], rtol=1e-12, atol=1e-14)
+
+
+def padded_of(field, extra, dtype=np.float64, seed=5):
+    """A (ny, nx + extra) array whose (ny, nx) corner is ``field`` and whose tail is noise the crop must skip."""
+    rng = np.random.default_rng(seed)
+    tail = rng.normal(size=(field.shape[0], extra))
+    return np.ascontiguousarray(np.hstack([field, tail]), dtype=dtype)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_gap_from_padded(fields, dtype):
+    f = fields
+    padded = padded_of(f["u"], 4, dtype)
+    u, g = np.empty_like(f["u"]), np.empty_like(f["u"])
+    part = partial_for(g.shape)
+    projection.gap_from_padded(padded, 1.5, f["h"], f["p"], u, g, 0.25, part)
+    u_ref, g_ref, sums = twin.gap_from_padded(padded.astype(np.float64), 1.5, f["h"], f["p"], 0.25)
+    np.testing.assert_allclose(u, u_ref, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(g, g_ref, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_shift_norm_mask(fields, dtype):
+    f = fields
+    g = f["g"].copy()
+    out = np.full(g.shape, np.nan, dtype=dtype)
+    part = partial_for(g.shape)
+    projection.shift_norm_mask(g, f["p"], 0.3, out, part)
+    g_ref, out_ref, sums = twin.shift_norm_mask(f["g"], f["p"], 0.3)
+    np.testing.assert_allclose(g, g_ref, atol=1e-15)
+    # float32 output: the rounding of float64 to float32, no more.
+    np.testing.assert_allclose(out, out_ref, rtol=np.finfo(dtype).eps, atol=0)
+    np.testing.assert_allclose(part[:, 0].sum(), sums[0], rtol=1e-13)
+
+
+def test_step_dots_from_padded(fields):
+    f = fields
+    padded = padded_of(f["r"], 3)
+    r = np.empty_like(f["r"])
+    part = partial_for(r.shape)
+    projection.step_dots_from_padded(padded, 0.5, r, f["t"], f["g"], f["p"], part)
+    r_ref, sums = twin.step_dots_from_padded(padded, 0.5, f["t"], f["g"], f["p"])
+    np.testing.assert_allclose(r, r_ref, rtol=1e-15)
+    np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_contact_sum_from_padded(fields, dtype):
+    f = fields
+    padded = padded_of(f["r"], 5, dtype)
+    z = np.empty_like(f["r"])
+    part = partial_for(z.shape)
+    projection.contact_sum_from_padded(padded, 2.0, f["p"], z, part)
+    z_ref, sums = twin.contact_sum_from_padded(padded.astype(np.float64), 2.0, f["p"])
+    np.testing.assert_allclose(z, z_ref, rtol=1e-15)
+    np.testing.assert_allclose(part[:, 0].sum(), sums[0], rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("move_u", [0, 1])
+def test_rescale_and_change(fields, move_u):
+    f = fields
+    p, u = f["p"].copy(), f["u"].copy()
+    part = partial_for(p.shape)
+    projection.rescale_and_change(p, f["h"], 1.5, u, f["r"], 0.3, move_u, part)
+    q, u_ref, sums = twin.rescale_and_change(f["p"], f["h"], 1.5, f["u"], f["r"], 0.3, move_u)
+    np.testing.assert_allclose(p, q, atol=1e-15)
+    np.testing.assert_allclose(u, u_ref, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13)
+
+
+def test_crop_from_padded_reads_float32(taichi_cpu):
+    big = np.random.default_rng(6).normal(size=(4, 9)).astype(np.float32)
+    dst = np.empty((4, 6))
+    crop_from_padded(big, dst, 2.5)
+    np.testing.assert_allclose(dst, 2.5 * big[:, :6].astype(np.float64), rtol=1e-15)

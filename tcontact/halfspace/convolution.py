@@ -3,7 +3,11 @@
 The Love kernel is evaluated once per grid on the padded grid in wrap-around order and
 transformed once; each application then costs one forward and one inverse real FFT. Because
 the wrapped kernel is even in x and y, its spectrum is real, so the spectral product is a
-real scale of the pressure spectrum.
+real scale of the pressure spectrum (one in-place numpy multiply, fused with nothing else:
+it sits between two library transforms).
+
+The solver reads the product before the crop (:meth:`DCFFTConvolution.padded_product`), so
+that cropping and scaling happen inside the Taichi kernel that consumes the displacement.
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ import numpy as np
 import scipy.fft
 
 from .. import backend
-from ..kernels.convolution import crop_from_padded, love_kernel_wrapped, multiply_spectrum
+from ..kernels.convolution import crop_from_padded, love_kernel_wrapped
 from .transforms import RealTransform, ScipyPrunedFFT, padded_shape
 
 _KERNEL_CACHE: OrderedDict[tuple, np.ndarray] = OrderedDict()
@@ -46,8 +50,8 @@ def kernel_spectrum(ny: int, nx: int, dx: float, dy: float) -> np.ndarray:
 class DCFFTConvolution:
     """u = K * p / E* on an ny × nx grid of dx × dy cells.
 
-    Fields are float64 arrays of shape (ny, nx), p in Pa, u in m. The zero padding to
-    (Ly, Lx) happens inside the transform (:mod:`tcontact.halfspace.transforms`).
+    Fields are arrays of shape (ny, nx), p in Pa, u in m. The zero padding to (Ly, Lx)
+    happens inside the transform (:mod:`tcontact.halfspace.transforms`).
     """
 
     def __init__(
@@ -57,18 +61,39 @@ class DCFFTConvolution:
         self.transform = transform or ScipyPrunedFFT()
         self.padded_shape = padded_shape(self.ny, self.nx)
         self.kernel_hat = kernel_spectrum(self.ny, self.nx, dx, dy)
+        #: u = scale · (first ny rows, first nx columns of the padded product of p).
         self.scale = 1.0 / float(e_star)
-        self._inverse_hat: np.ndarray | None = None
+        self._inverse_hat: dict[type, np.ndarray] = {}
+
+    def _check(self, field: np.ndarray) -> None:
+        if field.shape != (self.ny, self.nx):
+            raise ValueError(f"field has shape {field.shape}, the grid ({self.ny}, {self.nx})")
+
+    def inverse_hat(self, dtype=np.float64) -> np.ndarray:
+        """1 / kernel spectrum, clipped at 1e-6 of the largest value (Ly, Lx//2 + 1), in ``dtype``."""
+        key = np.dtype(dtype).type
+        if key not in self._inverse_hat:
+            k = self.kernel_hat
+            self._inverse_hat[key] = (1.0 / np.maximum(k, 1e-6 * k.max())).astype(dtype)
+        return self._inverse_hat[key]
+
+    def padded_product(self, field: np.ndarray, inverse: bool = False) -> np.ndarray:
+        """The first ny rows (ny, Lx) of the padded cyclic product K * field (K⁻¹ * field with ``inverse``).
+
+        Unscaled: the displacement is ``scale`` times its (ny, nx) corner, the approximate
+        inverse ``1/scale`` times it. A float32 field is transformed in single precision
+        (the preconditioner's option), a float64 field in double.
+        """
+        self._check(field)
+        spectrum = self.transform.forward(field, self.padded_shape)
+        factor = self.inverse_hat(field.dtype) if inverse else self.kernel_hat
+        np.multiply(spectrum, factor, out=spectrum)
+        return self.transform.inverse(spectrum, self.padded_shape, (self.ny, self.nx))
 
     def apply(self, pressure: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """u [m], shape (ny, nx), for pressure [Pa] of shape (ny, nx); written into ``out``."""
-        if pressure.shape != (self.ny, self.nx):
-            raise ValueError(f"pressure has shape {pressure.shape}, the grid ({self.ny}, {self.nx})")
         result = np.empty((self.ny, self.nx)) if out is None else out
-        spectrum = self.transform.forward(pressure, self.padded_shape)
-        multiply_spectrum(spectrum.view(np.float64), self.kernel_hat)
-        corner = self.transform.inverse(spectrum, self.padded_shape, (self.ny, self.nx))
-        crop_from_padded(corner, result, self.scale)
+        crop_from_padded(self.padded_product(pressure), result, self.scale)
         return result
 
     def apply_inverse(self, displacement: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -78,12 +103,6 @@ class DCFFTConvolution:
         2014, uses the same idea in CONTACT's NormCG). Spectral values below 1e-6 of the largest
         are clipped there, so the operator stays symmetric positive definite.
         """
-        if self._inverse_hat is None:
-            k = self.kernel_hat
-            self._inverse_hat = 1.0 / np.maximum(k, 1e-6 * k.max())
         result = np.empty((self.ny, self.nx)) if out is None else out
-        spectrum = self.transform.forward(displacement, self.padded_shape)
-        multiply_spectrum(spectrum.view(np.float64), self._inverse_hat)
-        corner = self.transform.inverse(spectrum, self.padded_shape, (self.ny, self.nx))
-        crop_from_padded(corner, result, 1.0 / self.scale)
+        crop_from_padded(self.padded_product(displacement, inverse=True), result, 1.0 / self.scale)
         return result

@@ -30,13 +30,14 @@ from ..errors import (
 )
 from ..gaps import Window
 from ..halfspace.convolution import DCFFTConvolution
-from ..kernels import projection
 from ..results import ContactResult, Convergence, PressureField, summarize_field
 from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 
 MAX_CELLS_PER_AXIS = 8192
 MAX_CELLS = 1 << 24
 MIN_CELLS_PER_AXIS = 4
+#: Preconditioner names and the precision of their transform pair (None: no preconditioner).
+PRECONDITIONERS = {"fft": np.float64, "fft32": np.float32, "none": None}
 
 
 @dataclass(frozen=True)
@@ -62,9 +63,12 @@ class GridSettings:
             (default): as many levels (at most 3) as keep the coarsest grid at >= 96 cells
             along its shorter side — measured 29 → 12 fine-level iterations and 1.6× less
             time at 1024² on Hertz and S1002/UIC60 patches (benchmarks/bench_iterations.py).
-        preconditioner: "fft" (default): conjugate directions from the FFT-preconditioned
+        preconditioner: "fft32" (default): conjugate directions from the FFT-preconditioned
             gap (one more transform pair per iteration, about half the iterations at 256² and
-            fewer still on finer grids); "none": plain Polonsky–Keer.
+            fewer still on finer grids), that pair in single precision (the gap, the residual
+            and every sum stay float64; measured: the same iteration counts as "fft" and
+            pressures within 2e-12 p_max of it, 64²–512², benchmarks/RESULTS.md); "fft": the
+            same in double precision; "none": plain Polonsky–Keer.
     """
 
     cell: float | None = None
@@ -77,14 +81,16 @@ class GridSettings:
     default_cells_per_semi_axis: int = 24
     min_cells_across: int = 10
     allow_unconverged: bool = False
-    preconditioner: str = "fft"
+    preconditioner: str = "fft32"
     levels: int | None = None
 
     def __post_init__(self) -> None:
         if self.levels is not None and not (isinstance(self.levels, int) and 1 <= self.levels <= 6):
             raise InvalidInputError(f"levels = {self.levels!r} must be None (automatic) or an integer from 1 to 6")
-        if self.preconditioner not in ("fft", "none"):
-            raise InvalidInputError(f"preconditioner = {self.preconditioner!r} must be 'fft' or 'none'")
+        if self.preconditioner not in PRECONDITIONERS:
+            raise InvalidInputError(
+                f"preconditioner = {self.preconditioner!r} must be one of {', '.join(map(repr, PRECONDITIONERS))}"
+            )
         if self.cell is not None and self.cells is not None:
             raise InvalidInputError("give either a cell size or a number of cells, not both")
         if self.cell is not None:
@@ -162,8 +168,8 @@ def warm_up() -> None:
         return
     conv = DCFFTConvolution(4, 4, 1.0, 1.0, 1.0)
     h = np.linspace(0.0, 1.0, 16).reshape(4, 4)
-    solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2)
-    projection.update_displacement(h.copy(), h, 0.0, 1.0)  # only reached once the contact set is steady
+    for dtype in (np.float64, np.float32):  # the preconditioner's kernels compile once per precision
+        solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, preconditioner_dtype=dtype)
     _WARMED.add(arch)
 
 
@@ -247,7 +253,8 @@ def _solve_enlarging(gap, e_star, load, approach, window, dx, dy, settings, call
         state = solve_constrained(
             h, conv, grid.dx * grid.dy, e_star, load=load, approach=approach, tol=settings.tolerance,
             max_iter=settings.max_iterations, callback=callback,
-            precondition=settings.preconditioner == "fft", p_init=p_init,
+            precondition=settings.preconditioner != "none",
+            preconditioner_dtype=PRECONDITIONERS[settings.preconditioner] or np.float64, p_init=p_init,
         )
         solve_time = time.perf_counter() - solve_start
         mask = state.pressure > 0.0

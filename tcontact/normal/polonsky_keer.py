@@ -77,7 +77,7 @@ class ConstrainedCG:
     def __init__(
         self, h: np.ndarray, conv: DCFFTConvolution, cell_area: float, e_star: float, *,
         load: float | None = None, approach: float | None = None, tol: float = 1e-8,
-        precondition: bool = True, p_init: np.ndarray | None = None,
+        precondition: bool = True, preconditioner_dtype: type = np.float64, p_init: np.ndarray | None = None,
     ):
         shape = h.shape
         self.h, self.conv, self.cell_area = h, conv, cell_area
@@ -91,6 +91,8 @@ class ConstrainedCG:
         self.u = np.empty(shape)
         self.r = np.empty(shape)
         self.z = np.empty(shape) if precondition else self.g
+        # The masked gap the preconditioner transforms, in its own precision.
+        self.masked = np.empty(shape, dtype=preconditioner_dtype) if precondition else None
         # Row partial sums (see kernels.projection); summed here in a fixed order.
         self.partial = np.zeros((shape[0], 4))
         self.offset = 0.0 if self.load_control else float(approach)
@@ -107,24 +109,30 @@ class ConstrainedCG:
 
     def _gap_on_contact(self) -> float | None:
         """g = K p + h − offset, centred on the contact set under load control; None without contact."""
-        if not self.u_current:
-            self.conv.apply(self.p, self.u)
+        if self.u_current:
+            projection.gap_and_mean(self.u, self.h, self.p, self.g, self.offset, self.partial)
+        else:
+            padded = self.conv.padded_product(self.p)
+            projection.gap_from_padded(
+                padded, self.conv.scale, self.h, self.p, self.u, self.g, self.offset, self.partial
+            )
             self.since_refresh = 0
-        projection.gap_and_mean(self.u, self.h, self.p, self.g, self.offset, self.partial)
         sum_g, n_contact = self.partial[:, :2].sum(axis=0)
         if n_contact == 0.0:
             return None
         shift = sum_g / n_contact if self.load_control else 0.0
-        projection.shift_and_norm(self.g, self.p, shift, self.partial)
+        if self.precondition:
+            projection.shift_norm_mask(self.g, self.p, shift, self.masked, self.partial)
+        else:
+            projection.shift_and_norm(self.g, self.p, shift, self.partial)
         return n_contact
 
     def _direction(self, n_contact: float) -> float:
         """Update the search direction t in place; return the (preconditioned) residual norm."""
         g_norm = self.partial[:, 0].sum()
         if self.precondition:
-            projection.masked_copy(self.g, self.p, self.r)
-            self.conv.apply_inverse(self.r, self.z)
-            projection.contact_sum(self.z, self.p, self.partial)
+            padded = self.conv.padded_product(self.masked, inverse=True)
+            projection.contact_sum_from_padded(padded, 1.0 / self.conv.scale, self.p, self.z, self.partial)
             z_shift = self.partial[:, 0].sum() / n_contact if self.load_control else 0.0
             projection.center_on_contact(self.z, self.p, z_shift, self.g, self.partial)
             g_norm = self.partial[:, 0].sum()
@@ -147,14 +155,13 @@ class ConstrainedCG:
         else:
             scale = 1.0
             force_error = 0.0
-        projection.rescale_and_change(self.p, self.p_old, scale, self.partial)
         # Where no point left or entered the set, p = scale·(p − τ t) exactly, so u follows
         # from r = K t without a transform; a full u = K p every REFRESH_EVERY iterations
         # bounds round-off.
         self.since_refresh += 1
-        self.u_current = n_clipped == 0.0 and n_overlap == 0.0 and self.since_refresh < REFRESH_EVERY
-        if self.u_current:
-            projection.update_displacement(self.u, self.r, tau, scale)
+        self.u_current = bool(n_clipped == 0.0 and n_overlap == 0.0 and self.since_refresh < REFRESH_EVERY)
+        projection.rescale_and_change(self.p, self.p_old, scale, self.u, self.r, tau, int(self.u_current),
+                                      self.partial)
         change, total = self.partial[:, :2].sum(axis=0)
         self.active_history.append(int(n_active))
         return force_error, change / total if total > 0 else math.inf
@@ -166,8 +173,8 @@ class ConstrainedCG:
         if n_contact is None:
             return True
         g_norm = self._direction(n_contact)
-        self.conv.apply(self.t, self.r)
-        projection.step_dots(self.r, self.t, self.g, self.p, self.partial)
+        padded = self.conv.padded_product(self.t)
+        projection.step_dots_from_padded(padded, self.conv.scale, self.r, self.t, self.g, self.p, self.partial)
         sum_r, sum_rt, sum_t, sum_gt = self.partial.sum(axis=0)
         denominator = sum_rt - (sum_r / n_contact) * sum_t if self.load_control else sum_rt
         if not denominator > 0.0:
@@ -186,8 +193,8 @@ class ConstrainedCG:
 
     def outcome(self) -> Outcome:
         """Final deformed gap (ny, nx) [m] for the final pressure, and the record."""
-        self.conv.apply(self.p, self.u)
-        projection.gap_and_mean(self.u, self.h, self.p, self.g, 0.0, self.partial)
+        padded = self.conv.padded_product(self.p)
+        projection.gap_from_padded(padded, self.conv.scale, self.h, self.p, self.u, self.g, 0.0, self.partial)
         sum_g, n_contact = self.partial[:, :2].sum(axis=0)
         if self.load_control:
             final_approach = sum_g / n_contact if n_contact else math.nan
@@ -203,14 +210,18 @@ class ConstrainedCG:
 def solve_constrained(
     h: np.ndarray, conv: DCFFTConvolution, cell_area: float, e_star: float, *,
     load: float | None = None, approach: float | None = None, tol: float = 1e-8, max_iter: int = 2000,
-    callback: IterationCallback | None = None, precondition: bool = True, p_init: np.ndarray | None = None,
+    callback: IterationCallback | None = None, precondition: bool = True, preconditioner_dtype: type = np.float64,
+    p_init: np.ndarray | None = None,
 ) -> Outcome:
     """Iterate :class:`ConstrainedCG` from gap h (ny, nx) [m] until converged, stalled or ``max_iter``.
 
     Exactly one of ``load`` [N] and ``approach`` [m]; ``cell_area`` [m²], ``e_star`` [Pa].
+    ``preconditioner_dtype``: precision of the preconditioner's transform pair (np.float32
+    halves its cost; the residual and every sum stay float64).
     """
     state = ConstrainedCG(
-        h, conv, cell_area, e_star, load=load, approach=approach, tol=tol, precondition=precondition, p_init=p_init
+        h, conv, cell_area, e_star, load=load, approach=approach, tol=tol, precondition=precondition,
+        preconditioner_dtype=preconditioner_dtype, p_init=p_init,
     )
     while state.iteration < max_iter:
         done = state.step()
