@@ -76,3 +76,51 @@ def center_on_contact(z, p, shift, g):
     c = p > 0
     out = np.where(c, z - shift, 0.0)
     return out, np.array([(out * g)[c].sum()])
+
+
+def polonsky_keer(h, dx, dy, e_star, load, tol, max_iter=5000):
+    """Plain Polonsky–Keer CG (Wear 231, 1999) in numpy, load control: the oracle of the grid solver.
+
+    Independent of tcontact's transforms and kernels: the Love coefficients of every offset
+    (|o| < n) go into a (2ny, 2nx) array in wrap-around order, zero at the unused offset −n,
+    and the linear convolution is numpy's rfft2/irfft2 of the zero-padded field.
+    Returns pressure (ny, nx) [Pa] and iterations.
+    """
+    from tcontact.halfspace.influence import love_influence
+
+    ny, nx = h.shape
+    oy = np.arange(2 * ny)
+    oy = np.where(oy < ny, oy, oy - 2 * ny)
+    ox = np.arange(2 * nx)
+    ox = np.where(ox < nx, ox, ox - 2 * nx)
+    k = love_influence(ox[None, :] * dx, oy[:, None] * dy, dx, dy)
+    k[ny, :] = 0.0
+    k[:, nx] = 0.0
+    k_hat = np.fft.rfft2(k) / e_star
+
+    def conv(f):
+        return np.fft.irfft2(np.fft.rfft2(f, s=k.shape) * k_hat, s=k.shape)[:ny, :nx]
+
+    area = dx * dy
+    p = np.full(h.shape, load / (h.size * area))
+    t = np.zeros_like(p)
+    g_old, conjugate = 1.0, False
+    for it in range(1, max_iter + 1):  # noqa: B007 (returned after the loop)
+        c = p > 0
+        g = conv(p) + h
+        g -= g[c].mean()
+        g_norm = np.dot(g[c], g[c])
+        t = np.where(c, g + (g_norm / g_old if conjugate else 0.0) * t, 0.0)
+        g_old = g_norm
+        r = conv(t)
+        r -= r[c].mean()
+        tau = np.dot(g[c], t[c]) / np.dot(r[c], t[c])
+        p_old = p
+        p = np.where(c, np.maximum(p - tau * t, 0.0), 0.0)
+        overlap = ~c & (g < 0)
+        conjugate = not overlap.any()
+        p[overlap] = -tau * g[overlap]
+        p *= load / (p.sum() * area)
+        if np.abs(p - p_old).sum() / p.sum() < tol:
+            break
+    return p, it

@@ -4,6 +4,7 @@ import math
 import warnings
 
 import numpy as np
+import numpy_twins as twin
 import pytest
 
 from tcontact import (
@@ -17,6 +18,8 @@ from tcontact import (
     hertz_exact,
     solve_grid,
 )
+from tcontact.normal.grid import Grid, interpolate_pressure
+from tcontact.results import PressureField
 
 Q = 100e3
 
@@ -234,3 +237,38 @@ def test_preconditioner_is_robust_on_elongated_odd_and_even_grids(cells_minor, e
     minor = min(hz.semi_axis_x, hz.semi_axis_y)
     res = solve_grid(gap, e_star, load=Q, window=gap.window(Q, e_star, 1.2), settings=GridSettings(cell=2 * minor / cells_minor))
     assert res.convergence.iterations <= 35
+
+
+@pytest.mark.parametrize(
+    "preconditioner, levels", [("fft32", None), ("fft32", 2), ("fft", 2), ("none", 1)]
+)
+def test_every_path_reaches_the_numpy_twins_solution(preconditioner, levels, e_star, taichi_cpu):
+    """Hertz 460/300 on 64×49 cells: single/double-precision preconditioner, multilevel start and
+    plain CG all end on the discrete solution of an independent numpy Polonsky–Keer
+    (tests/numpy_twins.py) to 1e-6 p_max, and on exact Hertz to the discretisation error."""
+    gap = QuadraticGap(0.46, 0.3)
+    hz = hertz_of(gap, e_star)
+    window = gap.window(Q, e_star, 1.25)
+    settings = GridSettings(cells=64, tolerance=1e-11, preconditioner=preconditioner, levels=levels)
+    res = solve_grid(gap, e_star, load=Q, settings=settings, window=window)
+    f = res.pressure
+    h = gap(f.x[None, :], f.y[:, None])
+    p_twin, _ = twin.polonsky_keer(h, *f.cell, e_star, Q, tol=1e-11)
+    assert np.abs(f.pressure - p_twin).max() < 1e-6 * p_twin.max()
+    assert abs(rel(res.summary.p_max, hz.p_max)) < 0.01
+    assert abs(rel(res.summary.area, hz.area)) < 0.03
+
+
+def test_interpolate_pressure_is_scipys_bilinear_interpolation():
+    """Against scipy's RegularGridInterpolator (linear, 0 outside the source points)."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    rng = np.random.default_rng(2)
+    x, y = np.linspace(-1.0, 1.0, 13), np.linspace(-0.8, 0.8, 9)
+    p = np.clip(rng.normal(size=(9, 13)), 0.0, None)
+    source = PressureField(x=x, y=y, pressure=p, contact=p > 0, deformed_gap=np.zeros_like(p))
+    xf, yf = np.linspace(-1.05, 1.05, 30), np.linspace(-0.85, 0.85, 21)
+    target = Grid(x=xf, y=yf, dx=xf[1] - xf[0], dy=yf[1] - yf[0])
+    yy, xx = np.meshgrid(yf, xf, indexing="ij")
+    expected = RegularGridInterpolator((y, x), p, bounds_error=False, fill_value=0.0)((yy, xx))
+    np.testing.assert_allclose(interpolate_pressure(source, target), expected, rtol=0, atol=1e-15)

@@ -18,7 +18,6 @@ import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
 from .. import backend
 from ..errors import (
@@ -36,6 +35,11 @@ from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 MAX_CELLS_PER_AXIS = 8192
 MAX_CELLS = 1 << 24
 MIN_CELLS_PER_AXIS = 4
+#: Stopping tolerance of the coarse levels of a multilevel start (or the fine one, if looser).
+#: Measured at 256²–1024² (Hertz 460/300, S1002/UIC60 +3 mm): 1e-6 saves 3–6 coarse iterations
+#: and leaves the fine result within 3e-10 p_max of a 1e-8 coarse start; 1e-4 saves 6–14 but
+#: moves it by up to 1.6e-6 p_max (benchmarks/RESULTS.md).
+COARSE_TOLERANCE = 1e-6
 #: Preconditioner names and the precision of their transform pair (None: no preconditioner).
 PRECONDITIONERS = {"fft": np.float64, "fft32": np.float32, "none": None}
 
@@ -186,13 +190,30 @@ def automatic_levels(window: Window, dx: float, dy: float, coarsest: int = 96, m
     return levels
 
 
+def _linear_weights(source: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For increasing ``source`` points: lower index, weight of the upper one, and inside-mask per target."""
+    i = np.clip(np.searchsorted(source, target, side="right") - 1, 0, source.size - 2)
+    w = (target - source[i]) / (source[i + 1] - source[i])
+    inside = (target >= source[0]) & (target <= source[-1])
+    return i, w, inside
+
+
 def interpolate_pressure(field: PressureField, grid: Grid) -> np.ndarray:
-    """Bilinear interpolation of ``field`` [Pa] onto the cell centres of ``grid``, 0 outside; (ny, nx)."""
+    """Bilinear interpolation of ``field`` [Pa] onto the cell centres of ``grid``, 0 outside; (ny, nx).
+
+    Separable on the regular grids: along y over the source columns, then along x; the same
+    values as ``scipy.interpolate.RegularGridInterpolator`` (linear, fill 0) to round-off, at
+    a fraction of its time (it built the full (ny·nx, 2) point list).
+    """
     if field.x.size < 2 or field.y.size < 2:
         return np.zeros(grid.shape)
-    interp = RegularGridInterpolator((field.y, field.x), field.pressure, bounds_error=False, fill_value=0.0)
-    yy, xx = np.meshgrid(grid.y, grid.x, indexing="ij")
-    return np.clip(interp((yy, xx)), 0.0, None)
+    iy, wy, in_y = _linear_weights(field.y, grid.y)
+    ix, wx, in_x = _linear_weights(field.x, grid.x)
+    source = field.pressure
+    rows = (1.0 - wy)[:, None] * source[iy] + wy[:, None] * source[iy + 1]
+    out = (1.0 - wx)[None, :] * rows[:, ix] + wx[None, :] * rows[:, ix + 1]
+    out *= in_y[:, None] & in_x[None, :]
+    return np.clip(out, 0.0, None, out=out)
 
 
 def _touches_edge(mask: np.ndarray) -> bool:
@@ -212,13 +233,16 @@ def _checked_control(e_star: float, load: float | None, approach: float | None) 
 def _multilevel_start(gap, e_star, load, approach, window, dx, dy, settings, levels, arch) -> PressureField | None:
     """The pressure of a solve on cells of 2dx × 2dy (itself started recursively), or None.
 
+    The coarse solve stops at :data:`COARSE_TOLERANCE`: it only has to be a good start.
+
     None where that grid would have fewer than 16 cells a side or its solve fails: the fine
     level then starts from its default.
     """
     nx, ny = round(window.width / (2 * dx)), round(window.height / (2 * dy))
     if min(nx, ny) < 16:
         return None
-    coarse_settings = replace(settings, cell=None, cells=(nx, ny), levels=levels - 1, allow_unconverged=True)
+    coarse_settings = replace(settings, cell=None, cells=(nx, ny), levels=levels - 1, allow_unconverged=True,
+                              tolerance=max(settings.tolerance, COARSE_TOLERANCE))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
