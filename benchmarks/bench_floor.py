@@ -8,21 +8,23 @@ shifts 0 and +3 mm (first patch, load control); N cells along the longer side of
 (1.25× the estimated patch), automatic multilevel start, tolerance 1e-8.
 
 Per case and N, in a fresh subprocess (so peak RSS is that solve's process):
-- pair [ms]: one zero-padded forward + inverse transform of the fine grid with the transform
-  library in use (``DCFFTConvolution.transform``, best of 20), without the spectral multiply;
+- pair f64 / f32 [ms]: one zero-padded forward + inverse transform of the fine grid with the
+  transform library in use (``DCFFTConvolution.transform``, best of 20), without the spectral
+  multiply, of a float64 and of a float32 field;
 - time / CPU [ms]: wall and process time of the whole solve (best of --repeat), kernels compiled;
 - its: fine-level iterations; all: iterations on every level of the multilevel start;
-- pairs: transform pairs of the whole solve (every ``apply`` and ``apply_inverse``, coarse
+- pairs: transform pairs of the whole solve (every ``padded_product``, or ``apply`` and
+  ``apply_inverse`` in code without it; coarse
   levels counted at their own size as a fraction of the fine pair: Σ pairs·(cells/fine cells));
   fine pairs/it: pairs on the fine grid per fine-level iteration (the final u = K p included);
-- floor [ms] = pairs × pair; × floor = time / floor;
+- floor [ms] = Σ pairs × pair time, per precision; × floor = time / floor;
 - launches: Taichi kernel launches of the solve (all levels).
 Counting runs in a separate, instrumented solve; the timed solves are not instrumented.
 
 --baseline-src DIR runs the same children against another source tree (e.g. the previous
 commit: ``git archive main | tar -x -C DIR`` and ``ln -s ../kernels DIR/tcontact/kernels``)
-in the same run and adds its time, the ratio baseline/this, and max |Δp| / p_max between the
-two solutions.
+in the same run and adds its wall and CPU time, the ratios baseline/this, and max |Δp| / p_max
+between the two solutions. On a machine shared with other jobs the CPU ratio is the steadier one.
 """
 
 from __future__ import annotations
@@ -66,25 +68,29 @@ for _ in range(repeat):
     cpus.append(time.process_time() - c0)
 conv = hc.DCFFTConvolution(fine[0], fine[1], res.pressure.x[1] - res.pressure.x[0],
                            res.pressure.y[1] - res.pressure.y[0], e_star)
-field = np.random.default_rng(0).random(fine)
-pair = []
-for _ in range(20):
-    t0 = time.perf_counter()
-    conv.transform.inverse(conv.transform.forward(field, conv.padded_shape), conv.padded_shape, fine)
-    pair.append(time.perf_counter() - t0)
+pair = {}
+for dtype in ("float64", "float32"):
+    field = np.random.default_rng(0).random(fine).astype(dtype)
+    pair[dtype] = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        conv.transform.inverse(conv.transform.forward(field, conv.padded_shape), conv.padded_shape, fine)
+        pair[dtype].append(time.perf_counter() - t0)
 # Instrumented solve: count transform pairs (weighted by grid size), iterations, kernel launches.
-count = {"pairs": 0.0, "fine_pairs": 0, "its": 0, "launches": 0}
+count = {"float64": 0.0, "float32": 0.0, "fine_pairs": 0, "its": 0, "launches": 0}
 def counting(fn, key=None):
     def wrapped(*a, **k):
         count["launches"] += key is None
         if key == "pairs":
-            count["pairs"] += a[0].ny * a[0].nx / (fine[0] * fine[1])
+            count[str(a[1].dtype)] += a[0].ny * a[0].nx / (fine[0] * fine[1])
             count["fine_pairs"] += (a[0].ny, a[0].nx) == fine
         elif key:
             count[key] += 1
         return fn(*a, **k)
     return wrapped
-for name in ("apply", "apply_inverse"):
+# One transform pair per padded_product (per apply / apply_inverse in code without it).
+pair_methods = ("padded_product",) if hasattr(hc.DCFFTConvolution, "padded_product") else ("apply", "apply_inverse")
+for name in pair_methods:
     setattr(hc.DCFFTConvolution, name, counting(getattr(hc.DCFFTConvolution, name), "pairs"))
 for mod in (kproj, kc, hc):
     for name, obj in list(vars(mod).items()):
@@ -95,8 +101,8 @@ kproj.update_pressure = (lambda f: (lambda *a: (count.__setitem__("its", count["
 solve_grid(gap, e_star, load=load, settings=settings)
 np.save(out, res.pressure.pressure)
 print(json.dumps({"cells": [fine[1], fine[0]], "its": res.convergence.iterations, "all_its": count["its"],
-                  "pairs": count["pairs"], "fine_pairs": count["fine_pairs"], "launches": count["launches"], "time_s": min(times),
-                  "cpu_s": cpus[int(np.argmin(times))], "pair_s": min(pair),
+                  "pairs64": count["float64"], "pairs32": count["float32"], "fine_pairs": count["fine_pairs"], "launches": count["launches"], "time_s": min(times),
+                  "cpu_s": cpus[int(np.argmin(times))], "pair64_s": min(pair["float64"]), "pair32_s": min(pair["float32"]),
                   "peak_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
 
@@ -114,13 +120,14 @@ def run_child(case: str, n: int, repeat: int, src: str | None, out: Path) -> dic
 
 
 def row(case: str, n: int, r: dict, base: dict | None, dp: float) -> str:
-    floor = r["pairs"] * r["pair_s"]
+    floor = r["pairs64"] * r["pair64_s"] + r["pairs32"] * r["pair32_s"]
     cells = [case, n, f"{r['cells'][0]}×{r['cells'][1]}", f"{r['time_s'] * 1e3:.1f}", f"{r['cpu_s'] * 1e3:.1f}",
-             r["its"], r["all_its"], f"{r['pairs']:.1f}", f"{r['fine_pairs'] / max(r['its'], 1):.2f}",
-             f"{r['pair_s'] * 1e3:.2f}", f"{floor * 1e3:.1f}", f"{r['time_s'] / floor:.2f}", r["launches"],
+             r["its"], r["all_its"], f"{r['pairs64']:.1f} + {r['pairs32']:.1f}",
+             f"{r['fine_pairs'] / max(r['its'], 1):.2f}", f"{r['pair64_s'] * 1e3:.2f} / {r['pair32_s'] * 1e3:.2f}", f"{floor * 1e3:.1f}", f"{r['time_s'] / floor:.2f}", r["launches"],
              f"{r['peak_MiB']:.0f}"]
     if base is not None:
-        cells += [f"{base['time_s'] * 1e3:.1f}", base["all_its"], f"{base['time_s'] / r['time_s']:.2f}×", f"{dp:.1e}"]
+        cells += [f"{base['time_s'] * 1e3:.1f}", f"{base['cpu_s'] * 1e3:.1f}", base["all_its"],
+                  f"{base['time_s'] / r['time_s']:.2f}×", f"{base['cpu_s'] / r['cpu_s']:.2f}×", f"{dp:.1e}"]
     return "| " + " | ".join(str(c) for c in cells) + " |"
 
 
@@ -131,10 +138,11 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--baseline-src", help="source tree of the code to compare with, in the same run")
     args = ap.parse_args()
-    cols = ["case", "N", "cells", "time [ms]", "CPU [ms]", "its", "all its", "pairs", "fine pairs/it", "pair [ms]",
+    cols = ["case", "N", "cells", "time [ms]", "CPU [ms]", "its", "all its", "pairs f64 + f32", "fine pairs/it", "pair f64 / f32 [ms]",
             "floor [ms]", "× floor", "launches", "peak RSS [MiB]"]
     if args.baseline_src:
-        cols += ["baseline [ms]", "baseline all its", "baseline/this", "max |Δp|/p_max"]
+        cols += ["baseline [ms]", "baseline CPU [ms]", "baseline all its", "baseline/this", "CPU baseline/this",
+                 "max |Δp|/p_max"]
     print("command: `.venv/bin/python benchmarks/bench_floor.py " + " ".join(sys.argv[1:]) + "`")
     print("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols), flush=True)
     with tempfile.TemporaryDirectory(prefix="bench_floor_") as tmp:
