@@ -27,7 +27,7 @@ from ..errors import (
     NotConvergedError,
     require_finite_positive,
 )
-from ..gaps import Window
+from ..gaps import Gap, Window
 from ..halfspace.convolution import DCFFTConvolution
 from ..results import ContactResult, Convergence, PressureField, summarize_field
 from .polonsky_keer import IterationCallback, Outcome, solve_constrained
@@ -362,7 +362,7 @@ def _result(grid: Grid, state: Outcome, settings: GridSettings, solve_time: floa
 
 
 def solve_grid(
-    gap,
+    gap: Gap,
     e_star: float,
     *,
     load: float | None = None,
