@@ -9,7 +9,10 @@ direction is built from z = P K⁻¹ P g (P: restriction to the contact set and,
 control, removal of the mean) instead of g; β = (z·g)/(z_old·g_old), τ = (g·t)/(t·Kt).
 
 All element-wise and reduction work runs in Taichi kernels (``tcontact.kernels.projection``);
-the transforms in :class:`tcontact.halfspace.convolution.DCFFTConvolution`. Fields are float64
+the transforms in :class:`tcontact.halfspace.convolution.DCFFTConvolution`. One iteration is
+8 kernel launches and 2 transform pairs (K t, and K⁻¹ g in the preconditioner's precision),
+plus a third, u = K p, after an iteration in which a point left or entered the contact set
+(otherwise u is updated in place from K t) and at least every ``REFRESH_EVERY`` iterations. Fields are float64
 arrays of shape (ny, nx) indexed [iy, ix]; h and u in m, p in Pa.
 """
 
