@@ -108,7 +108,10 @@ def test_image_is_placed_in_mm(tmp_path, results):
     np.testing.assert_allclose(translation[1] + (iy + 0.5) * scale[1], f.y[iy] * 1e3, atol=1e-5)
     np.testing.assert_allclose(scale[:2], np.array(f.cell) * 1e3, rtol=1e-6)
     depth = column(chunks(path, "/contact/grid/pressure", ["DepthImage:depth_range"]), "DepthImage:depth_range")
-    assert depth[0][0] == list(ent.PRESSURE_RANGE_PA)
+    # The default colour range runs from 0 to the peak rounded up to two significant digits.
+    lo, hi = depth[0][0]
+    p_max = grid.summary.p_max
+    assert lo == 0.0 and p_max <= hi <= p_max * 1.1
 
 
 def test_rrd_verify_passes(tmp_path, results):

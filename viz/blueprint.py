@@ -12,10 +12,24 @@ from collections.abc import Sequence
 import rerun.blueprint as rrb
 
 from . import entities as ent
+from .style import range_text
 
 
-def pressure_view_name(method: str) -> str:
-    return f"pressure {method} [MPa]"
+def pressure_view_name(method: str, pressure_range: tuple[float, float] | None = None) -> str:
+    """``"pressure grid [MPa], colours 0–1300 MPa"``: the view's colour range and unit in its name."""
+    name = f"pressure {method} [MPa]"
+    return f"{name}, colours {range_text(pressure_range)}" if pressure_range else name
+
+
+def surface_view_name(exaggerations: dict[str, float] | None = None) -> str:
+    """Name of the 3D view, with each method's vertical exaggeration (e.g. ``height ×120``)."""
+    if not exaggerations:
+        return "deformed gap, pressure texture [mm]"
+    factors = sorted(set(round(e) for e in exaggerations.values()))
+    if len(factors) == 1:
+        return f"deformed gap [mm], height ×{factors[0]:g}, pressure texture"
+    each = ", ".join(f"×{round(e):g} {m}" for m, e in exaggerations.items())
+    return f"deformed gap [mm], height {each}, pressure texture"
 
 
 def _overlays(root: str, methods: Sequence[str]) -> list[str]:
@@ -24,14 +38,18 @@ def _overlays(root: str, methods: Sequence[str]) -> list[str]:
 
 
 def _pressure_view(
-    method: str, outline_methods: Sequence[str], root: str = ent.CONTACT, name: str | None = None
+    method: str,
+    outline_methods: Sequence[str],
+    root: str = ent.CONTACT,
+    name: str | None = None,
+    pressure_range: tuple[float, float] | None = None,
 ) -> rrb.Spatial2DView:
     own = ent.contact_path(method, root)
     return rrb.Spatial2DView(
         origin=root,
-        # This method's image, outline and centroid; the other methods' outlines on top.
+        # This method's image, outline, centroid and legend; the other methods' outlines on top.
         contents=[f"+ {own}/**", f"- {own}/mask/**", *_overlays(root, outline_methods)],
-        name=name or pressure_view_name(method),
+        name=name or pressure_view_name(method, pressure_range),
     )
 
 
@@ -46,6 +64,8 @@ def default_blueprint(
     sweep_timeline: str | None = None,
     sweep_field_methods: Sequence[str] = (),
     summary: bool = True,
+    pressure_range: tuple[float, float] | None = None,
+    surface_exaggeration: dict[str, float] | None = None,
 ) -> rrb.Blueprint:
     """The layout of a recording.
 
@@ -62,9 +82,12 @@ def default_blueprint(
             per summary quantity (all methods in each) and the sweep's pressure views.
         sweep_field_methods: methods whose patches were logged in the sweep.
         summary: add the markdown summary.
+        pressure_range: the images' colour range [Pa], named in each pressure view.
+        surface_exaggeration: method → vertical exaggeration of its 3D surface, named in
+            the 3D view.
     """
     outlines = list(dict.fromkeys([*field_methods, *outline_methods]))
-    top: list = [_pressure_view(m, outlines) for m in field_methods]
+    top: list = [_pressure_view(m, outlines, pressure_range=pressure_range) for m in field_methods]
     if not field_methods and outlines:
         top.append(rrb.Spatial2DView(origin=ent.CONTACT, name="contact patches [mm]"))
     if mask:
@@ -76,7 +99,7 @@ def default_blueprint(
             )
         )
     if surface and field_methods:
-        top.append(rrb.Spatial3DView(origin=ent.SURFACE, name="deformed gap, pressure texture [mm]"))
+        top.append(rrb.Spatial3DView(origin=ent.SURFACE, name=surface_view_name(surface_exaggeration)))
     if profiles:
         top.append(rrb.Spatial2DView(origin=ent.PROFILES, name="profiles (y, z down) [mm]"))
     bottom: list = []

@@ -13,9 +13,14 @@ path                                    content
 ======================================  ==========================================================
 ``contact/{method}/pressure``           ``DepthImage`` of p [Pa], shape (ny, nx), rows = iy, with a
                                         ``Transform3D`` (translation, scale = cell size) that
-                                        places the pixels in mm; colour range
-                                        :data:`PRESSURE_RANGE_PA` unless told otherwise; the
-                                        hover value reads MPa (``meter`` = 1e6 Pa, labelled "m").
+                                        places the pixels in mm; colour range 0 to the peak
+                                        rounded up (:func:`~tcontact.viz.style.pressure_range`)
+                                        unless told otherwise; the hover value reads MPa
+                                        (``meter`` = 1e6 Pa, labelled "m").
+``contact/{method}/legend/...``         the colour bar (``colorbar``: a ``DepthImage`` with the
+                                        same colour map and range), its labelled ticks
+                                        (``ticks``, ``Points2D`` with MPa labels) and the x/y
+                                        arrows with their length in mm (``axes``, ``Arrows2D``).
 ``contact/{method}/mask``               ``SegmentationImage`` of the contact mask (1 = contact),
                                         same transform; grid results only.
 ``contact/{method}/outline``            ``LineStrips2D`` [mm]: the contact boundary (the 0.5
@@ -32,11 +37,18 @@ path                                    content
 ``convergence/{series}/{method}``       ``Scalars`` on the ``iteration`` timeline; series:
                                         ``log10_change`` (log10 of Σ|Δp| / Σp), ``active_cells``,
                                         ``force_error`` (relative, before rescaling).
-``sweep/{quantity}/{method}``           ``Scalars`` on the sweep timeline; quantities:
-                                        ``semi_axis_x_mm``, ``semi_axis_y_mm``, ``area_mm2``,
-                                        ``p_max_MPa``, ``normal_force_N``.
+``sweep/{quantity}/{method}``           ``Scalars`` on the sweep timeline (:func:`log_sweep_case`);
+                                        quantities: ``semi_axis_x_mm``, ``semi_axis_y_mm``,
+                                        ``area_mm2``, ``p_max_MPa``, ``normal_force_N``.
 ``sweep/contact/{method}/...``          the ``contact/{method}`` entities of each sweep case,
                                         on the sweep timeline.
+``study/{quantity}/{method}/{group}``   a study (:mod:`tcontact.viz.study`): ``Scalars``, one per
+                                        case on the study's axis timeline (NaN where the case
+                                        failed: a gap); quantities :data:`STUDY_QUANTITIES`;
+                                        ``group`` names the other swept values (e.g. ``60kN``).
+``study/contact/{method}/{group}/...``  each case's patch (the ``contact/{method}`` entities) at
+                                        its position on the axis timeline; cleared where the
+                                        case failed.
 ``summary``                             ``TextDocument`` (markdown): inputs with units, outputs
                                         of each method, versions.
 ======================================  ==========================================================
@@ -45,13 +57,8 @@ path                                    content
 from __future__ import annotations
 
 from ..errors import InvalidInputError
+from .style import PRESSURE_COLORMAP  # noqa: F401  (re-exported: one colour map everywhere)
 
-#: Fixed colour range of every pressure image [Pa]: 0 to 2000 MPa, the span of wheel/rail
-#: peak pressures (about 600–1800 MPa in service), so images of different methods, cases
-#: and recordings compare by colour. Pass ``pressure_range=`` to override.
-PRESSURE_RANGE_PA = (0.0, 2.0e9)
-#: Colormap of the pressure images (rerun's and matplotlib's name).
-PRESSURE_COLORMAP = "turbo"
 #: Pascals per displayed unit in the image hover: MPa.
 PRESSURE_DISPLAY_UNIT_PA = 1.0e6
 
@@ -60,11 +67,15 @@ SURFACE = "surface"
 PROFILES = "profiles"
 CONVERGENCE = "convergence"
 SWEEP = "sweep"
+STUDY = "study"
 SUMMARY = "summary"
 
 ITERATION_TIMELINE = "iteration"
 CONVERGENCE_SERIES = ("log10_change", "active_cells", "force_error")
 SWEEP_QUANTITIES = ("semi_axis_x_mm", "semi_axis_y_mm", "area_mm2", "p_max_MPa", "normal_force_N")
+#: Study quantities: full axis lengths 2a (along x) and 2b (along y) as the paper and the
+#: tables give them, area, peak pressure, normal force (of the patch).
+STUDY_QUANTITIES = ("p_max_MPa", "axis_x_mm", "axis_y_mm", "area_mm2", "normal_force_N")
 
 
 def part(name: str) -> str:
@@ -107,6 +118,20 @@ def sweep_path(quantity: str, method: str) -> str:
 
 def sweep_contact_root() -> str:
     return f"{SWEEP}/{CONTACT}"
+
+
+def legend_path(method: str, root: str = CONTACT) -> str:
+    return f"{contact_path(method, root)}/legend"
+
+
+def study_series_path(quantity: str, method: str, group: str = "") -> str:
+    path = f"{STUDY}/{quantity}/{_part(method)}"
+    return f"{path}/{_part(group)}" if group else path
+
+
+def study_contact_root(method: str) -> str:
+    """``study/contact/{method}``: the root under which each group's patch is logged."""
+    return f"{STUDY}/{CONTACT}/{_part(method)}"
 
 
 def _part(name: str) -> str:

@@ -14,17 +14,10 @@ import rerun as rr
 from ..errors import InvalidInputError
 from ..results import ContactResult, PressureField
 from . import entities as ent
+from .legend import log_legend, patch_window
 from .stream import resolve
+from .style import METHOD_COLORS, method_color, pressure_range_of  # noqa: F401  (re-exported)
 
-#: Outline colours per method (RGB); other methods get grey.
-METHOD_COLORS = {
-    "grid": (255, 255, 255),
-    "hertz": (255, 64, 160),
-    "hertz-table": (255, 150, 40),
-    "strip": (40, 220, 255),
-    "kp": (160, 255, 60),
-    "kpec": (120, 120, 255),
-}
 #: Vertices per axis of the surface mesh at most: ≤ 129² vertices costs ~0.5 MB, while
 #: the texture keeps the full resolution (rerun-notes: a vertex-coloured 1024² mesh is 22 MB).
 MESH_VERTICES_PER_AXIS = 129
@@ -34,10 +27,6 @@ MAX_TEXTURE_SIDE = 4096
 #: The highest point of the surface mesh is drawn at this fraction of the patch window's
 #: larger side: the gap is ~1e-2 of the patch size and would look flat to scale.
 MESH_RELIEF = 0.25
-
-
-def method_color(method: str) -> tuple[int, int, int]:
-    return METHOD_COLORS.get(method, (200, 200, 200))
 
 
 def image_transform(field: PressureField) -> rr.Transform3D:
@@ -81,10 +70,11 @@ def log_patch(
     *,
     name: str | None = None,
     root: str = ent.CONTACT,
-    pressure_range: tuple[float, float] = ent.PRESSURE_RANGE_PA,
+    pressure_range: tuple[float, float] | None = None,
     static: bool = True,
+    legend: bool = True,
 ) -> None:
-    """Log one result's patch: pressure image, mask (grid), outline and centroid.
+    """Log one result's patch: pressure image, mask (grid), outline, centroid and legend.
 
     Args:
         result: any method's result; without a pressure field (closed forms) only the
@@ -92,13 +82,17 @@ def log_patch(
         recording: the caller's stream (None: the active one; nothing is logged without one).
         name: entity name of the result (default ``result.method``).
         root: entity root (``contact``; sweeps use ``sweep/contact``).
-        pressure_range: colour range [Pa], default :data:`~tcontact.viz.entities.PRESSURE_RANGE_PA`.
+        pressure_range: colour range [Pa]; default 0 to this result's peak rounded up
+            (:func:`~tcontact.viz.style.pressure_range`). Give one range to every result
+            of a recording or study so that colours compare.
         static: log as static (final results) or at the stream's current time (sweeps).
+        legend: also log the colour bar with its MPa ticks and the x/y arrows in mm
+            (``.../legend``, see :mod:`tcontact.viz.legend`).
     """
     rec = resolve(recording)
     if rec is None:
         return
-    lo, hi = (float(v) for v in pressure_range)
+    lo, hi = (float(v) for v in (pressure_range or pressure_range_of([result])))
     if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
         raise InvalidInputError(f"pressure_range = {pressure_range!r} Pa must be two finite values, low < high")
     name = name or result.method
@@ -143,6 +137,8 @@ def log_patch(
             ),
             static=static,
         )
+    if legend:
+        log_legend(rec, ent.legend_path(name, root), patch_window(result), (lo, hi), static=static)
 
 
 def colormap_rgb(pressure: np.ndarray, pressure_range: tuple[float, float]) -> np.ndarray:
@@ -207,21 +203,24 @@ def log_surface(
     *,
     name: str | None = None,
     gap=None,
-    pressure_range: tuple[float, float] = ent.PRESSURE_RANGE_PA,
+    pressure_range: tuple[float, float] | None = None,
     vertices_per_axis: int = MESH_VERTICES_PER_AXIS,
     static: bool = True,
-) -> None:
+) -> float | None:
     """Log the deformed gap h − δ + u as a coarse 3D mesh textured with the full pressure.
 
     The height is the result's deformed gap where it has one (grid), else ``gap(x, y)`` [m]
     (the undeformed gap, a callable on broadcast arrays) where given, else flat. Results
     without a pressure field are skipped. The gap is exaggerated vertically (see
-    :func:`surface_mesh`); the factor is logged on the entity as ``vertical_exaggeration``.
+    :func:`surface_mesh`); the factor is logged on the entity as ``vertical_exaggeration``
+    and returned (None when nothing was logged), so that a view can state it in its name.
+    ``pressure_range`` [Pa]: colour range of the texture (default as :func:`log_patch`).
     """
     rec = resolve(recording)
     field = result.pressure
     if rec is None or field is None:
-        return
+        return None
+    pressure_range = pressure_range or pressure_range_of([result])
     name = name or result.method
     if field.deformed_gap is not None:
         height = field.deformed_gap
@@ -243,6 +242,7 @@ def log_surface(
         rr.AnyValues(vertical_exaggeration=exaggeration, height="deformed gap h - delta + u [mm]"),
         static=static,
     )
+    return exaggeration
 
 
 def log_contact(
@@ -251,7 +251,7 @@ def log_contact(
     *,
     name: str | None = None,
     gap=None,
-    pressure_range: tuple[float, float] = ent.PRESSURE_RANGE_PA,
+    pressure_range: tuple[float, float] | None = None,
 ) -> None:
     """Log a final result: :func:`log_patch`, :func:`log_surface` and, if any, its convergence."""
     from .series import log_convergence

@@ -206,13 +206,17 @@ class SolveRecorder:
 
     ``options(method)`` gives the solver a live :class:`~tcontact.viz.series.ConvergenceLogger`
     when a viewer is watching (``live``); otherwise the convergence record is logged from
-    the result afterwards. ``finish`` logs the summary and sends the default blueprint.
+    the result afterwards. ``add`` collects results (with the gap for the 3D view);
+    ``finish`` logs every patch and surface with one colour range fitted to all of them
+    (so methods compare), the summary and the default blueprint, whose views name that
+    range and the 3D view's vertical exaggeration.
     """
 
     def __init__(self, recording, *, live: bool = False):
         self.recording = recording
         self.live = live and recording is not None
         self.results: list = []
+        self._gaps: list = []
         self._streamed: set[str] = set()
 
     @classmethod
@@ -227,15 +231,18 @@ class SolveRecorder:
         self._streamed.add(method)
         return {"callback": ConvergenceLogger(self.recording, name=method)}
 
-    def add(self, result, gap=None) -> None:
+    def add(self, result, gap=None, *, name: str | None = None) -> None:
+        """Collect ``result`` (entity name ``name``, default its method; e.g. ``grid_patch1``)."""
+        if name is not None and name != result.method:
+            from dataclasses import replace
+
+            result = replace(result, method=name)
         self.results.append(result)
+        self._gaps.append(gap)
         if self.recording is None:
             return
-        from .fields import log_patch, log_surface
         from .series import log_convergence
 
-        log_patch(result, self.recording)
-        log_surface(result, self.recording, gap=gap)
         if result.convergence is not None and result.method not in self._streamed:
             log_convergence(result.convergence, self.recording, name=result.method)
 
@@ -243,8 +250,17 @@ class SolveRecorder:
         if self.recording is None:
             return
         from .blueprint import default_blueprint
+        from .fields import log_patch, log_surface
+        from .style import pressure_range_of
         from .summary import log_summary, summary_markdown
 
+        colours = pressure_range_of(self.results)
+        exaggeration = {}
+        for result, gap in zip(self.results, self._gaps):
+            log_patch(result, self.recording, pressure_range=colours)
+            factor = log_surface(result, self.recording, gap=gap, pressure_range=colours)
+            if factor is not None:
+                exaggeration[result.method] = factor
         log_summary(summary_markdown(inputs, self.results, title=title), self.recording)
         fields = [r.method for r in self.results if r.pressure is not None]
         others = [r.method for r in self.results if r.pressure is None]
@@ -254,6 +270,8 @@ class SolveRecorder:
             convergence=any(r.convergence is not None for r in self.results),
             profiles=profiles,
             mask=next((r.method for r in self.results if r.pressure is not None and r.convergence), None),
+            pressure_range=colours,
+            surface_exaggeration=exaggeration,
         )
         send_blueprint(self.recording, blueprint)
 

@@ -15,8 +15,9 @@ import rerun as rr
 from ..errors import InvalidInputError
 from ..results import ContactResult, Convergence, result_record
 from . import entities as ent
-from .fields import log_patch, method_color
+from .fields import log_patch
 from .stream import resolve
+from .style import method_color
 
 #: log10 of a change of exactly 0 (a stationary iterate) is drawn at this value.
 LOG10_FLOOR = -20.0
@@ -121,7 +122,7 @@ def log_sweep_case(
     *,
     timeline: str = "shift_um",
     fields: bool = True,
-    pressure_range: tuple[float, float] = ent.PRESSURE_RANGE_PA,
+    pressure_range: tuple[float, float] | None = None,
 ) -> None:
     """Log one sweep case: each method's patch summary at ``step`` on ``timeline``.
 

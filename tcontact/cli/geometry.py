@@ -171,6 +171,7 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings)
     from ..errors import NotConvergedError
     from ..geometry.gap import solve_wheel_rail
     from .common import contact_modulus, si
+    from .outputs import record_and_write_wheel_rail
 
     wheel, rail = profiles_from(args)
     shift = parse_length(args.shift) if args.shift is not None else 0.0
@@ -179,6 +180,7 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings)
     load = si(args.load, "force")
     rows = []
     status = 0
+    solved = []
     for method in methods:
         try:
             result = solve_wheel_rail(
@@ -192,6 +194,7 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings)
             status = 4
             continue
         rows += result.records()
+        solved.append(result)
     if args.json:
         for row in rows:
             print_json(row)
@@ -205,4 +208,6 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings)
                     f"vertical {r['vertical_force_N']:.6g} N, lateral {r['lateral_force_N']:.6g} N, "
                     f"vertical approach {r['vertical_approach_mm']:.5f} mm (shift {r['shift_mm']:+g} mm)"
                 )
+    # --rrd/--connect/--serve and --png/--fields (tcontact.cli.outputs).
+    record_and_write_wheel_rail(args, solved, shift=shift, load=load, methods=methods)
     return status

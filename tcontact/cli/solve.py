@@ -17,6 +17,7 @@ from ..results import RESULT_COLUMNS, result_record
 from ..viz.recording import SolveRecorder, add_recording_arguments, problem_inputs, recording_from_args
 from .common import add_material_arguments, contact_modulus, format_table, print_json, si
 from .geometry import add_wheel_rail_solve_arguments, run_wheel_rail_solve
+from .outputs import add_output_arguments, case_title, check_output_arguments, write_outputs
 
 COLUMNS = [("method", "method", ""), *RESULT_COLUMNS]
 
@@ -46,6 +47,7 @@ def add_parser(subparsers) -> None:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object per method")
     add_recording_arguments(p)
+    add_output_arguments(p)
     add_wheel_rail_solve_arguments(p)
     p.set_defaults(run=run)
 
@@ -75,6 +77,7 @@ def methods_from(args: argparse.Namespace) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_output_arguments(args)
     if args.wheel or args.rail:
         # Wheel/rail geometry (tcontact.cli.geometry): one result per contact patch.
         return run_wheel_rail_solve(args, methods_from(args), grid_settings(args))
@@ -111,4 +114,6 @@ def run(args: argparse.Namespace) -> int:
                 print_json(row)
         else:
             print(format_table(rows, COLUMNS), flush=True)
+    inputs = problem_inputs(problem)
+    write_outputs(args, [[(r.method, r) for r in recorder.results]], title=case_title(inputs, methods))
     return status

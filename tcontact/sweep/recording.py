@@ -2,9 +2,11 @@
 
 The study folder is the source of truth; the recording is made from it at the end of a
 run (or later), in the driver, so workers never touch rerun. Logging goes through
-:func:`tcontact.viz.log_sweep_case` (the only place that imports rerun): one timeline per
-swept numeric parameter (``shift_um``, ``load_N``, ``rx_um``, ``ry_um``, integer steps),
-one series per method and combination of the other swept values.
+:mod:`tcontact.viz.study` (the only place that imports rerun): the study is logged against
+one swept parameter, its axis (the lateral shift, else r_x, r_y, the load), with one series
+per method and group (the other swept values, e.g. the load), one entry per case (a gap
+where it failed), each case's patch at its position, and a blueprint with a tab per
+quantity group and the patch views. Other axes only on request (``axis=``).
 
 Without a recording stream (the default) nothing is done; the hook is
 :func:`record_study` with ``recording=`` a ``rerun.RecordingStream`` owned by the caller
@@ -13,12 +15,17 @@ Without a recording stream (the default) nothing is done; the hook is
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from ..errors import InvalidInputError
 from ..results import ContactResult, PatchSummary, PressureField
 
-#: Swept row column -> (timeline name, factor from the column's unit to an integer step).
-TIMELINES = {"shift_mm": ("shift_um", 1e3), "load_N": ("load_N", 1.0), "rx_mm": ("rx_um", 1e3), "ry_mm": ("ry_um", 1e3)}
+#: Row columns that can be the axis of a study recording, the default first.
+AXIS_COLUMNS = ("shift_mm", "rx_mm", "ry_mm", "load_N")
+#: Statuses whose rows carry a solution (not converged: the last iterate, flagged in the row).
+SOLVED = ("ok", "not_converged")
 
 
 def _label(key: str, value) -> str:
@@ -61,36 +68,146 @@ def row_result(row: dict, fields: dict, label: str) -> ContactResult:
     return ContactResult(method=label, summary=summary, pressure=pressure, wall_time=row.get("case_wall_s") or 0.0)
 
 
-def record_study(table, study, root, recording=None, *, fields: bool = True) -> int:
-    """Log the study's rows to ``recording``; returns the number of results logged (0: none).
+def study_axis(study, axis: str | None = None) -> str:
+    """The row column the recording runs along: ``axis`` if given, else the first swept of
+    :data:`AXIS_COLUMNS` (the shift when it is swept), else ``shift_mm``."""
+    if axis is not None:
+        if axis not in AXIS_COLUMNS:
+            raise InvalidInputError(f"study recording axis {axis!r}: choose one of {', '.join(AXIS_COLUMNS)}")
+        return axis
+    swept = study.swept()
+    return next((c for c in AXIS_COLUMNS if c in swept), "shift_mm")
+
+
+def row_quantities(row: dict) -> dict[str, float]:
+    """The plotted quantities of a row (NaN where missing): full axis lengths 2a = 2 × semi-axis."""
+
+    def get(key, factor=1.0):
+        v = row.get(key)
+        return float("nan") if v is None else v * factor
+
+    return {
+        "p_max_MPa": get("p_max_MPa"),
+        "axis_x_mm": get("semi_axis_x_mm", 2.0),
+        "axis_y_mm": get("semi_axis_y_mm", 2.0),
+        "area_mm2": get("area_mm2"),
+        "normal_force_N": get("normal_force_N"),
+    }
+
+
+def _group(row: dict, others: list[str]) -> str:
+    parts = [_label(k, row[k]) for k in others if row.get(k) is not None]
+    if (row.get("patch") or 0) > 0:
+        parts.append(f"patch{row['patch']}")
+    return "_".join(parts)
+
+
+def study_series(rows: list[dict], column: str, others: list[str]):
+    """(series, groups, positions): one :class:`~tcontact.viz.study.StudySeries` per method and group.
+
+    Every series has one entry per axis position (sorted); NaN where that case failed or
+    has no such patch.
+    """
+    from ..viz.study import StudySeries
+
+    positions = sorted({r[column] for r in rows if r.get(column) is not None})
+    index = {p: i for i, p in enumerate(positions)}
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    ordered = sorted(rows, key=lambda r: (r.get("patch") or 0, *(str(r.get(k)) if isinstance(r.get(k), str)
+                                                                   else r.get(k) or 0.0 for k in others)))
+    groups = list(dict.fromkeys(_group(r, others) for r in ordered))
+    table: dict[tuple[str, str], dict[str, np.ndarray]] = {}
+    for row in rows:
+        if row["status"] not in SOLVED or row.get(column) is None:
+            continue
+        values = table.setdefault((row["method"], _group(row, others)), {})
+        for quantity, value in row_quantities(row).items():
+            values.setdefault(quantity, np.full(len(positions), np.nan))[index[row[column]]] = value
+    series = [
+        StudySeries(method=m, group=g, positions=np.asarray(positions), values=table[(m, g)])
+        for m in methods
+        for g in groups
+        if (m, g) in table
+    ]
+    return series, groups, positions
+
+
+def _about(study, column: str, methods, groups, rows: list[dict], colours) -> str:
+    from ..viz.style import group_marker, range_text
+
+    failed = [r for r in rows if r["status"] not in SOLVED]
+    lines = [
+        f"# study {getattr(study, 'name', '')}",
+        "",
+        f"{len({r['case_id'] for r in rows})} cases, {len(failed)} rows without a solution (gaps in the plots).",
+        f"Axis: `{column}`; the shift runs on a duration timeline whose seconds are millimetres.",
+        f"Patch colours: turbo, {range_text(colours)} for every case (x rolling → right, y lateral ↓ down).",
+        "",
+        "| method | groups (marker) |",
+        "|---|---|",
+    ]
+    marks = ", ".join(f"{g or 'all'} ({group_marker(k)})" for k, g in enumerate(groups))
+    lines += [f"| {m} | {marks} |" for m in methods]
+    if failed:
+        lines += ["", "| method | case | status | error |", "|---|---|---|---|"]
+        lines += [f"| {r['method']} | {column} = {r.get(column)} | {r['status']} | {r.get('error') or ''} |"
+                  for r in failed[:50]]
+    return "\n".join(lines) + "\n"
+
+
+def _log_patches(rows, column, others, store, ax, recording, colours) -> None:
+    """Each row's patch at its axis position; a failed case, or a patch a case lacks, is cleared."""
+    from ..viz import study as vs
+
+    most = max((r.get("patches") or 0 for r in rows), default=0)
+    cache: dict[str, dict] = {}
+    for row in rows:
+        if row.get(column) is None:
+            continue
+        solved = row["status"] in SOLVED
+        result = None
+        if solved:
+            data = cache.setdefault(row["case_id"], store.read_fields(row["case_id"]))
+            result = row_result(row, data, row["method"])
+        vs.log_study_patch(result, row["method"], _group(row, others), row[column], ax, recording,
+                           pressure_range=colours)
+        patches = (row.get("patches") or 0) if solved else 1
+        if (row.get("patch") or 0) == max(patches - 1, 0):  # the case's last row: clear its missing patches
+            for k in range(patches, most):
+                vs.log_study_patch(None, row["method"], _group({**row, "patch": k}, others), row[column], ax,
+                                   recording, pressure_range=colours)
+
+
+def record_study(table, study, root, recording=None, *, fields: bool = True, axis: str | None = None) -> int:
+    """Log the study's rows to ``recording`` with its blueprint; returns the number of rows logged.
 
     Args:
         table: pyarrow Table of the study's rows (``StudyStore.read_rows``).
-        study: the :class:`~tcontact.sweep.study.Study` (its swept parameters pick the timelines).
+        study: the :class:`~tcontact.sweep.study.Study` (its swept parameters pick axis and groups).
         root: the study folder (pressure fields are read from ``root/fields``).
         recording: a ``rerun.RecordingStream`` owned by the caller, or None (do nothing).
-        fields: also log each case's pressure field at its step.
+        fields: also log each case's patch at its position on the axis.
+        axis: the row column to run along (:data:`AXIS_COLUMNS`); default :func:`study_axis`.
     """
     if recording is None or table is None or table.num_rows == 0:
         return 0
-    from .. import viz
+    from ..viz import study as vs
+    from ..viz.recording import send_blueprint
+    from ..viz.style import pressure_range
     from .store import StudyStore
 
-    store = StudyStore(root)
+    column = study_axis(study, axis)
     swept = study.swept()
-    rows = [r for r in table.to_pylist() if r["status"] in ("ok", "not_converged")]
-    logged = 0
-    for column, (timeline, factor) in TIMELINES.items():
-        if column not in swept:
-            continue
-        others = [k for k in swept if k != column and k != "method"]
-        for row in rows:
-            parts = [row["method"]] + [_label(k, row[k]) for k in others]
-            if (row.get("patches") or 0) > 1:
-                parts.append(f"patch{row['patch']}")
-            label = "_".join(parts)
-            result = row_result(row, store.read_fields(row["case_id"]) if fields else {}, label)
-            viz.log_sweep_case([result], int(round(row[column] * factor)), recording,
-                               timeline=timeline, fields=fields)
-            logged += 1
-    return logged
+    others = [k for k in swept if k not in (column, "method")]
+    rows = table.to_pylist()
+    series, groups, _ = study_series(rows, column, others)
+    ax = vs.AXES[column]
+    vs.log_study_series(series, ax, recording, groups=groups)
+    solved = [r for r in rows if r["status"] in SOLVED]
+    colours = pressure_range((r.get("p_max_MPa") or math.nan) * 1e6 for r in solved)
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    if fields:
+        _log_patches(rows, column, others, StudyStore(root), ax, recording, colours)
+    vs.log_about(_about(study, column, methods, groups, rows, colours), recording)
+    send_blueprint(recording, vs.study_blueprint(methods, groups, ax, pressure_range=colours, patches=fields))
+    return len(rows)

@@ -1,0 +1,88 @@
+"""Pressure fields with their coordinates, as files (``tcontact solve --fields FILE``).
+
+Two formats, chosen by the file name:
+
+* ``.npz`` (numpy): per result labelled ``L`` the arrays ``L_x_mm`` (nx,), ``L_y_mm`` (ny,),
+  ``L_pressure_MPa`` (ny, nx) (rows = y index, as the solver stores them) and
+  ``L_contact`` (ny, nx, bool), plus ``L_source`` ("field" or "closed form"); ``labels``
+  lists the labels in order.
+* ``.csv``: one row per cell and result: ``label, method, x_mm, y_mm, pressure_MPa``.
+
+Every result gets a field: a method without one (Hertz, a closed form) is evaluated as the
+semi-ellipsoid p_max·√(1 − (x − x0)²/a² − (y − y0)²/b²) (Hertz 1882) on the grid of the
+first result of its patch that has a field, else on 101 × 101 points over ±1.2 semi-axes.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InvalidInputError
+from .results import ContactResult, PressureField
+
+#: Points per axis of a closed-form field with no grid to borrow.
+CLOSED_FORM_POINTS = 101
+FORMATS = (".npz", ".csv")
+
+
+def closed_form_field(result: ContactResult, like: PressureField | None = None) -> PressureField:
+    """The Hertz semi-ellipsoid of ``result``'s summary on ``like``'s grid (or its own) [Pa, m]."""
+    s = result.summary
+    x0, y0 = (0.0 if not math.isfinite(c) else c for c in s.centroid)
+    a, b = s.semi_axis_x, s.semi_axis_y
+    if not (a > 0 and b > 0):
+        raise InvalidInputError(f"result {result.method!r} has no contact patch (semi-axes {a:g}, {b:g} m)")
+    if like is not None:
+        x, y = like.x, like.y
+    else:
+        x = np.linspace(x0 - 1.2 * a, x0 + 1.2 * a, CLOSED_FORM_POINTS)
+        y = np.linspace(y0 - 1.2 * b, y0 + 1.2 * b, CLOSED_FORM_POINTS)
+    rho2 = ((x[None, :] - x0) / a) ** 2 + ((y[:, None] - y0) / b) ** 2
+    p = s.p_max * np.sqrt(np.clip(1.0 - rho2, 0.0, None))
+    return PressureField(x=np.asarray(x), y=np.asarray(y), pressure=p, contact=rho2 < 1.0)
+
+
+def labelled_fields(patches: Sequence[Sequence[tuple[str, ContactResult]]]) -> list[tuple[str, str, PressureField, str]]:
+    """(label, method, field, source) for every result of every patch; closed forms on a borrowed grid."""
+    out = []
+    for row in patches:
+        like = next((r.pressure for _, r in row if r.pressure is not None), None)
+        for label, result in row:
+            if result.pressure is not None:
+                out.append((label, result.method, result.pressure, "field"))
+            else:
+                out.append((label, result.method, closed_form_field(result, like), "closed form"))
+    return out
+
+
+def write_fields(path, patches: Sequence[Sequence[tuple[str, ContactResult]]]) -> Path:
+    """Write the fields of ``patches`` (per patch, (label, result) pairs) to ``path`` (.npz or .csv)."""
+    path = Path(path)
+    if path.suffix.lower() not in FORMATS:
+        raise InvalidInputError(f"fields file {str(path)!r}: the name must end in .npz or .csv")
+    fields = labelled_fields(patches)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix.lower() == ".npz":
+        arrays: dict[str, np.ndarray] = {"labels": np.array([label for label, *_ in fields])}
+        for label, _, f, source in fields:
+            arrays[f"{label}_x_mm"] = np.asarray(f.x) * 1e3
+            arrays[f"{label}_y_mm"] = np.asarray(f.y) * 1e3
+            arrays[f"{label}_pressure_MPa"] = np.asarray(f.pressure) / 1e6
+            arrays[f"{label}_contact"] = np.asarray(f.contact, dtype=bool)
+            arrays[f"{label}_source"] = np.array(source)
+        np.savez_compressed(path, **arrays)
+        return path
+    with path.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["label", "method", "x_mm", "y_mm", "pressure_MPa"])
+        for label, method, f, _ in fields:
+            xx, yy = np.meshgrid(np.asarray(f.x) * 1e3, np.asarray(f.y) * 1e3)
+            p = np.asarray(f.pressure) / 1e6
+            for x, y, v in zip(xx.ravel(), yy.ravel(), p.ravel()):
+                writer.writerow([label, method, f"{x:.6g}", f"{y:.6g}", f"{v:.6g}"])
+    return path
