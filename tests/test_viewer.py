@@ -1,4 +1,4 @@
-"""A real rerun viewer opens a tcontact recording and draws the patch in the pressure view.
+"""A real rerun viewer opens tcontact recordings and draws what their blueprints promise.
 
 Headless viewer (``rerun.experimental.ViewerClient.spawn(headless=True)``) on any Vulkan
 driver — in CI Mesa's software rasterizer (Debian package ``mesa-vulkan-drivers``, which
@@ -8,10 +8,15 @@ The screenshot of the pressure view is checked against the physics, not a stored
 the coloured pixels form the patch, their bounding box has the patch's aspect ratio
 a_x / a_y, and the share of them hotter than a colormap level matches the share of the
 patch area where p exceeds that level (for a Hertz-like field, 1 − (p_level / p_max)²).
+The study recording (tests/study_case.py) and a wheel/rail ``tcontact solve --rrd`` open
+with their blueprint's views, tab by tab; every view's own screenshot (its rectangle)
+must show content other than its background, the plots every method's colour, and the
+patch view of the failed case nothing at all (a gap, not the previous case).
 """
 
 from __future__ import annotations
 
+import copy
 import glob
 import io
 import os
@@ -22,7 +27,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rerun as rr
+from study_case import FAILED, METHODS, study_recording
 from tcontact.viz import entities as ent
+from tcontact.viz import style
 from tcontact.viz.recording import rerun_executable
 
 from tcontact import STEEL, GridSettings, QuadraticGap, combined_modulus, solve_grid, viz
@@ -31,7 +38,7 @@ from tcontact.normal.methods import NormalProblem, solve
 pytestmark = pytest.mark.viewer
 
 ICD_DIRS = ("/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d", "/usr/local/share/vulkan/icd.d")
-HOT_LEVEL = 0.45  # colormap position (of PRESSURE_RANGE_PA) that counts as hot
+HOT_LEVEL = 0.45  # colormap position (of the view's colour range) that counts as hot
 SCREENSHOT_SIZE = 480  # px, longest side: enough to measure the patch, cheap to analyse
 
 
@@ -79,11 +86,13 @@ def recording(tmp_path_factory):
     rec.save(path)
     viz.log_contact(grid, rec)
     viz.log_contact(hertz, rec)
-    rec.send_blueprint(viz.default_blueprint(["grid"], outline_methods=["hertz"], mask="grid"))
+    # The default colour range of each image is fitted to its own result.
+    colours = style.pressure_range_of([grid])
+    rec.send_blueprint(viz.default_blueprint(["grid"], outline_methods=["hertz"], mask="grid", pressure_range=colours))
     rec.flush()
     rec.disconnect()
     rr.set_strict_mode(False)
-    return path, grid
+    return path, grid, colours
 
 
 @pytest.fixture(scope="module")
@@ -133,15 +142,34 @@ def screenshot_view(viewer, path: Path, view_name: str, timeout: float = 20.0) -
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
 
 
+def components(mask: np.ndarray) -> list[np.ndarray]:
+    """Connected regions of ``mask``, largest first (each a boolean mask)."""
+    from scipy import ndimage
+
+    labels, n = ndimage.label(mask)
+    sizes = ndimage.sum(mask, labels, index=np.arange(1, n + 1))
+    return [labels == (k + 1) for k in np.argsort(sizes)[::-1]]
+
+
 def test_patch_is_drawn_in_the_pressure_view(viewer, recording):
-    path, grid = recording
+    path, grid, (lo, hi) = recording
     start = time.monotonic()
-    rgb = screenshot_view(viewer, path, viz.pressure_view_name("grid"))
+    rgb = screenshot_view(viewer, path, viz.pressure_view_name("grid", (lo, hi)))
     elapsed = time.monotonic() - start
     positions = colormap_positions(rgb)
-    lo, hi = ent.PRESSURE_RANGE_PA
-    drawn = positions > 0.05  # inside the patch (zero pressure is drawn as no data)
-    share = drawn.mean()
+    coloured = positions > 0.05  # zero pressure is drawn as no data
+    # The largest coloured region is the patch; right of it stands the colour bar (its
+    # middle tick label may cut it in two).
+    patch = components(coloured)[0]
+    bar = coloured & (np.arange(rgb.shape[1])[None, :] > np.nonzero(patch)[1].max())
+    bar_rows, bar_cols = np.nonzero(bar)
+    assert bar.sum() > 100, "no colour bar right of the patch"
+    assert np.ptp(bar_rows) > 3 * np.ptp(bar_cols), "the colour bar is tall and narrow"
+    top = np.nanmean(np.where(bar, positions, np.nan)[bar_rows.min() : bar_rows.min() + 3])
+    bottom = np.nanmean(np.where(bar, positions, np.nan)[bar_rows.max() - 2 : bar_rows.max() + 1])
+    assert top > 0.9 and bottom < 0.15, f"colour bar runs {bottom:.2f} (bottom) to {top:.2f} (top) of the map"
+    drawn = patch
+    share = drawn.sum() / drawn.size
     assert 0.05 < share < 0.9, f"patch covers {share:.1%} of the view"
 
     rows, cols = np.nonzero(drawn)
@@ -152,7 +180,7 @@ def test_patch_is_drawn_in_the_pressure_view(viewer, recording):
     s = grid.summary
     assert aspect == pytest.approx(s.semi_axis_x / s.semi_axis_y, rel=0.06)
 
-    hot = positions > HOT_LEVEL
+    hot = (positions > HOT_LEVEL) & drawn
     p_level = lo + HOT_LEVEL * (hi - lo)
     expected = 1.0 - (p_level / s.p_max) ** 2  # area share where p > p_level, Hertz-like field
     drawn_level = lo + 0.05 * (hi - lo)
@@ -186,3 +214,142 @@ def test_solve_streams_to_a_running_viewer(viewer, rerun_strict):
     assert {"/contact/grid/pressure", "/contact/hertz/outline", "/convergence/log10_change/grid"} <= paths
     (iteration,) = [t for t in schema.timelines if t.name == "iteration"]
     assert iteration.start == 1 and iteration.end >= 2
+
+
+# ------------------------------------------------------------------ blueprints, tab by tab
+
+
+def open_and_wait(viewer, path: Path, expected_views: int, timeout: float = 20.0) -> dict[str, str]:
+    """Open ``path``; view name → id once the blueprint's views are there."""
+    viewer.open(str(path.resolve()))
+    deadline = time.monotonic() + timeout
+    views: dict[str, str] = {}
+    while time.monotonic() < deadline:
+        views = {v.name: v.view_id for v in viewer.get_state().views}
+        if len(views) >= expected_views:
+            break
+        time.sleep(0.2)
+    return views
+
+
+def tabs_of(blueprint: dict, names_by_id: dict[str, str]) -> tuple[str | None, dict[str, tuple[str, set[str]]]]:
+    """(key of the Tabs container, tab name → (its key, ids of the views inside it)) of a viewer blueprint."""
+    containers = {k: v["ContainerBlueprint"] for k, v in blueprint.items() if "ContainerBlueprint" in v}
+
+    def views_under(key: str) -> set[str]:
+        key = "/" + key.lstrip("/")
+        if key.startswith("/view/"):
+            return {key.removeprefix("/view/")}
+        contents = containers[key].get("contents") or []
+        contents = [contents] if isinstance(contents, str) else contents
+        return set().union(*(views_under(c) for c in contents)) if contents else set()
+
+    def name(key: str) -> str:
+        if key in containers:
+            return containers[key].get("display_name", key)
+        return names_by_id.get(key.removeprefix("/view/"), key)
+
+    tabs = [k for k, c in containers.items() if c.get("container_kind") == "Tabs"]
+    if not tabs:
+        return None, {"": ("", set().union(set(), *(views_under(k) for k in containers)))}
+    contents = containers[tabs[0]]["contents"]
+    contents = [contents] if isinstance(contents, str) else contents
+    return tabs[0], {name(c): (c, views_under(c)) for c in contents}
+
+
+def stable_screenshot(viewer, view_id: str, timeout: float = 15.0) -> np.ndarray:
+    from PIL import Image
+
+    deadline = time.monotonic() + timeout
+    previous = None
+    while time.monotonic() < deadline:
+        png = viewer.take_screenshot(view_id, max_size=SCREENSHOT_SIZE)
+        if png == previous:
+            break
+        previous = png
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def content_share(rgb: np.ndarray, threshold: float = 40.0) -> float:
+    """Share of pixels that differ from the view's background (its most common colour)."""
+    flat = rgb.reshape(-1, 3).astype(np.int32)
+    colours, counts = np.unique(flat, axis=0, return_counts=True)
+    background = colours[np.argmax(counts)]
+    return float((np.abs(flat - background).sum(axis=1) > threshold).mean())
+
+
+def colour_columns(rgb: np.ndarray, colour, min_cosine: float = 0.98) -> np.ndarray:
+    """Columns of the pixels drawn in ``colour`` over the background (anti-aliased lines blend
+    into it, so the direction of pixel − background must match colour − background)."""
+    background = np.median(rgb.reshape(-1, 3), axis=0)
+    d = rgb.astype(np.float64) - background
+    target = np.asarray(colour, dtype=np.float64) - background
+    norm = np.linalg.norm(d, axis=2)
+    cosine = (d @ target) / (np.maximum(norm, 1e-9) * np.linalg.norm(target))
+    return np.nonzero((norm > 60.0) & (cosine > min_cosine))[1]
+
+
+def screenshots_by_tab(viewer, names_by_id: dict[str, str]) -> dict[str, dict[str, np.ndarray]]:
+    """Make each tab active in turn; tab → view name → screenshot of that view."""
+    blueprint = viewer.get_blueprint().blueprint
+    tabs_key, tabs = tabs_of(blueprint, names_by_id)
+    shots: dict[str, dict[str, np.ndarray]] = {}
+    for tab, (key, view_ids) in tabs.items():
+        if tabs_key is not None:
+            changed = copy.deepcopy(blueprint)
+            changed[tabs_key]["ContainerBlueprint"]["active_tab"] = key
+            viewer.set_blueprint(changed, of="recording")
+            time.sleep(0.5)
+        shots[tab] = {names_by_id[v]: stable_screenshot(viewer, v) for v in view_ids if v in names_by_id}
+    return shots
+
+
+def test_study_recording_opens_with_its_tabs_and_every_view_draws(viewer, tmp_path_factory):
+    path, table, _ = study_recording(tmp_path_factory.mktemp("study"))
+    views = open_and_wait(viewer, path, expected_views=10)
+    names_by_id = {v: k for k, v in views.items()}
+    # Cursor at the failed case's shift: its patch view must be empty.
+    viewer.set_time("shift_mm", duration=FAILED["shift_mm"], play_state="paused")
+    shots = screenshots_by_tab(viewer, names_by_id)
+    assert set(shots) == {"p_max", "2a, 2b", "area", "normal force", "patches", "about"}
+    assert len(shots["2a, 2b"]) == 2 and all(len(shots[t]) == 1 for t in ("p_max", "area", "normal force"))
+    failed_view = f"{FAILED['method']} {FAILED['load_N'] / 1e3:g}kN"
+    shares = {(tab, name): content_share(rgb) for tab, by_name in shots.items() for name, rgb in by_name.items()}
+    print(shares)
+    if os.environ.get("TCONTACT_SHOTS"):
+        from PIL import Image
+
+        for (tab, name), _ in shares.items():
+            Image.fromarray(shots[tab][name]).save(Path(os.environ["TCONTACT_SHOTS"]) / f"{tab}_{name[:20]}.png")
+    for (_, name), share in shares.items():
+        # An empty view still prints "No data available." (about 0.3 % of its pixels).
+        if name.startswith(failed_view + ":"):
+            assert share < 0.006, f"{name}: the failed case must leave the view empty, {share:.1%} drawn"
+        else:
+            assert share > 0.01, f"{name}: nothing drawn ({share:.1%})"
+    (pmax,) = shots["p_max"].values()
+    for method in METHODS:
+        # A line across the plot, not the (white) time cursor: drawn over a third of the width.
+        cols = colour_columns(pmax, style.method_color(method))
+        assert cols.size and np.ptp(cols) > pmax.shape[1] / 3, f"no {method} line across the p_max plot"
+    grid_60 = next(rgb for name, rgb in shots["patches"].items() if name.startswith("grid 60kN:"))
+    assert (colormap_positions(grid_60) > 0.3).mean() > 0.01, "the grid patch shows no pressure colours"
+
+
+def test_wheel_rail_solve_recording_opens_and_every_view_draws(viewer, tmp_path, rerun_strict):
+    from tcontact.cli import main
+
+    path = tmp_path / "wheel.rrd"
+    assert main(["solve", "--wheel", "s1002", "--rail", "uic60", "--shift", "3", "--load", "100kN",
+                 "--method", "grid,hertz", "--cells", "48", "--json", "--rrd", str(path)]) == 0
+    views = open_and_wait(viewer, path, expected_views=6)
+    names = set(views)
+    assert any(n.startswith("pressure grid [MPa], colours 0–") for n in names), names
+    assert any(n.startswith("deformed gap [mm], height ×") for n in names), names
+    assert "profiles (y, z down) [mm]" in names
+    shots = screenshots_by_tab(viewer, {v: k for k, v in views.items()})
+    drawn = {name: content_share(rgb) for by_name in shots.values() for name, rgb in by_name.items()}
+    print(drawn)
+    assert set(drawn) == names
+    for name, share in drawn.items():
+        assert share > 0.01, f"{name}: nothing drawn ({share:.1%})"

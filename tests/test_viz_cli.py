@@ -65,6 +65,35 @@ def test_solve_writes_a_recording(tmp_path, capsys):
     assert done.returncode == 0, done.stderr
 
 
+def test_wheel_rail_solve_writes_a_recording(tmp_path, capsys):
+    """``solve --wheel ... --rrd`` records every method's patch, the profiles, the summary, a blueprint."""
+    import json
+
+    out = tmp_path / "wheel.rrd"
+    assert main(["solve", "--wheel", "s1002", "--rail", "uic60", "--shift", "3", "--load", "100kN",
+                 "--method", "grid,hertz", "--cells", "32", "--json", "--rrd", str(out)]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    reader = rr.chunk.RrdReader(str(out))
+    entities = set(reader.store().schema().entity_paths())
+    assert {
+        "/contact/grid/pressure",
+        "/contact/grid/legend/colorbar",
+        "/contact/hertz/outline",
+        "/surface/grid",
+        "/profiles/wheel",
+        "/profiles/rail",
+        "/profiles/contact_points",
+        "/summary",
+    } <= entities
+    assert len(reader.blueprints()) == 1
+    # The image's colour range covers the printed peak, shared by both methods' images.
+    stream = reader.stream().filter(content="/contact/grid/pressure", components=["DepthImage:depth_range"])
+    (lo, hi), = [rb.column("DepthImage:depth_range").to_pylist()[0][0] for rb in
+                 (c.to_record_batch() for c in stream.to_chunks())]
+    peak = max(r["p_max_MPa"] for r in rows if r["patch"] != "total") * 1e6
+    assert lo == 0.0 and peak <= hi <= 1.1 * peak
+
+
 def test_solve_without_recording_writes_nothing(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["solve", "--rx", "460", "--ry", "300", "--load", "100kN", "--method", "hertz"]) == 0

@@ -45,3 +45,66 @@ def test_png_is_written_without_a_display(tmp_path, results, monkeypatch):
     assert (spread > 100).mean() > 0.02
     with pytest.raises(ValueError, match="no pressure field"):
         save_pressure_plot(hertz, tmp_path / "h.png")
+
+
+def test_report_figure_has_map_cuts_legends_and_a_range_covering_every_peak(results):
+    from tcontact.viz import style
+    from tcontact.viz.report import report_figure
+
+    grid, hertz = results
+    problem = NormalProblem(gap=GAP, e_star=E_STAR, load=100e3, curvatures=GAP.curvatures)
+    strip = solve(problem, "strip")
+    fig = report_figure([[hertz, strip, grid]], title="r_x = 460 mm, r_y = 300 mm, Q = 100 kN")
+    ax_map, ax_x, ax_y, colorbar = fig.axes
+    (image,) = ax_map.get_images()
+    vmin, vmax = image.get_clim()
+    peaks = [r.summary.p_max / 1e6 for r in (hertz, strip, grid)]
+    # The colour range starts at 0 and covers every method's peak, with at most 10 % headroom.
+    assert vmin == 0.0 and max(peaks) <= vmax <= 1.1 * max(peaks)
+    assert image.get_cmap().name == style.PRESSURE_COLORMAP
+    # The map is the grid field (preferred), in mm, y downwards (the viewer's orientation).
+    assert image.get_array().max() == pytest.approx(grid.summary.p_max / 1e6)
+    assert ax_map.get_xlabel() == style.X_LABEL and ax_map.get_ylabel() == style.Y_LABEL
+    y0, y1 = ax_map.get_ylim()
+    assert y0 > y1, "y must grow downwards"
+    left, right, bottom, top = image.get_extent()
+    assert right - left == pytest.approx(np.ptp(grid.pressure.x) * 1e3 + grid.pressure.cell[0] * 1e3)
+    assert {t.get_text() for t in ax_map.get_legend().get_texts()} == {"contact set", "hertz", "strip"}
+    for ax in (ax_x, ax_y):
+        labels = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert [lab.split()[0] for lab in labels] == ["hertz", "strip", "grid"]
+        assert ax.get_ylim()[1] == pytest.approx(vmax)
+    assert "p [MPa]" in colorbar.get_ylabel()
+    assert fig._suptitle.get_text().startswith("r_x = 460 mm")
+
+
+def test_solve_png_and_fields_from_the_command_line(tmp_path, capsys):
+    import json
+
+    from PIL import Image
+
+    from tcontact.cli import main
+
+    png, npz, csv = tmp_path / "case.png", tmp_path / "f.npz", tmp_path / "f.csv"
+    args = ["solve", "--rx", "460", "--ry", "300", "--load", "100kN", "--method", "grid,hertz", "--cells", "48",
+            "--json", "--png", str(png), "--fields", str(npz)]
+    assert main(args) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert main(args[:-1] + [str(csv)]) == 0
+    with Image.open(png) as im:
+        assert im.size == (1560, 552)  # 13 × 4.6 in at 120 dpi: one patch row
+    data = np.load(npz)
+    assert list(data["labels"]) == ["grid", "hertz"]
+    for label, row in zip(("grid", "hertz"), rows):
+        x, y, p = data[f"{label}_x_mm"], data[f"{label}_y_mm"], data[f"{label}_pressure_MPa"]
+        assert p.shape == (y.size, x.size)
+        # The field carries the load: Σ p dA = Q (1 % for the closed form sampled on 48 cells).
+        force = p.sum() * 1e6 * np.diff(x).mean() * np.diff(y).mean() * 1e-6
+        assert force == pytest.approx(100e3, rel=1e-6 if label == "grid" else 0.01)
+        assert p.max() == pytest.approx(row["p_max_MPa"], rel=1e-9 if label == "grid" else 0.01)
+    assert str(data["hertz_source"]) == "closed form" and str(data["grid_source"]) == "field"
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "label,method,x_mm,y_mm,pressure_MPa"
+    assert len(lines) == 1 + 2 * data["grid_pressure_MPa"].size  # Hertz on the grid's cells
+    assert main(["solve", "--rx", "460", "--ry", "300", "--load", "100kN", "--fields", str(tmp_path / "f.txt")]) == 3
+    assert "must end in .npz or .csv" in capsys.readouterr().err

@@ -33,6 +33,10 @@ _EXPORTS = {
     "log_summary": "summary",
     "default_blueprint": "blueprint",
     "pressure_view_name": "blueprint",
+    "log_study_series": "study",
+    "log_study_patch": "study",
+    "study_blueprint": "study",
+    "log_legend": "legend",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -130,7 +130,7 @@ def log_study_series(
             rec.log(
                 path,
                 rr.SeriesLines(colors=[color], widths=[group_width(k)], names=[name]),
-                rr.SeriesPoints(colors=[color], markers=[group_marker(k)], marker_sizes=[2.0 + k]),
+                rr.SeriesPoints(colors=[color], markers=[group_marker(k)], marker_sizes=[2.0 + k], names=[name]),
                 static=True,
             )
             rr.send_columns(
