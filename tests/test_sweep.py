@@ -230,9 +230,10 @@ def test_cli_sweep_writes_tables_fields_and_plots(tmp_path, capsys):
 
     schema = rr.chunk.RrdReader(str(tmp_path / "study.rrd")).store().schema()
     timelines = {str(c) for c in schema.index_columns()}
-    assert any("load_N" in t for t in timelines) and any("rx_um" in t for t in timelines)
+    # The recording runs along r_x (µm); the load makes the groups (tcontact.sweep.recording).
+    assert any("rx_um" in t for t in timelines) and not any("load_N" in t for t in timelines)
     entities = set(schema.entity_paths())
-    assert {"/sweep/p_max_MPa/grid_60kN", "/sweep/p_max_MPa/hertz_rx400mm"} <= entities
+    assert {"/study/p_max_MPa/grid/60kN", "/study/p_max_MPa/hertz/100kN"} <= entities
     assert "12/12 cases stored" in proc.stderr
     table = pq.read_table(out / "results.parquet")
     assert table.num_rows == 12

@@ -95,8 +95,13 @@ def recording(tmp_path_factory):
     return path, grid, colours
 
 
+#: Logical size of the headless viewer's window: software rendering costs grow with it
+#: (about 1.3 s per screenshot at rerun's default 1920 × 1080, half that here).
+WINDOW_SIZE = "960x600"
+
+
 @pytest.fixture(scope="module")
-def viewer():
+def viewer(tmp_path_factory):
     """One headless viewer for the module (skips without a Vulkan driver); quit afterwards."""
     from rerun.experimental import ViewerClient
 
@@ -105,9 +110,12 @@ def viewer():
             "no Vulkan driver found (looked in " + ", ".join(ICD_DIRS) + "): install Mesa's software "
             "driver, e.g. `apt-get install mesa-vulkan-drivers`, to run the viewer tests"
         )
-    client = ViewerClient.spawn(
-        headless=True, port=free_port(), hide_welcome_screen=True, executable_path=rerun_executable()
-    )
+    # ViewerClient.spawn passes no window size: a wrapper adds rerun's --window-size (exec:
+    # the wrapper becomes the viewer process, so quitting it leaves nothing behind).
+    wrapper = tmp_path_factory.mktemp("rerun") / "rerun"
+    wrapper.write_text(f'#!/bin/sh\nexec "{rerun_executable()}" "$@" --window-size {WINDOW_SIZE}\n')
+    wrapper.chmod(0o755)
+    client = ViewerClient.spawn(headless=True, port=free_port(), hide_welcome_screen=True, executable_path=str(wrapper))
     try:
         yield client
     finally:
@@ -299,7 +307,7 @@ def screenshots_by_tab(viewer, names_by_id: dict[str, str]) -> dict[str, dict[st
             changed = copy.deepcopy(blueprint)
             changed[tabs_key]["ContainerBlueprint"]["active_tab"] = key
             viewer.set_blueprint(changed, of="recording")
-            time.sleep(0.5)
+            time.sleep(0.2)
         shots[tab] = {names_by_id[v]: stable_screenshot(viewer, v) for v in view_ids if v in names_by_id}
     return shots
 
@@ -316,24 +324,28 @@ def test_study_recording_opens_with_its_tabs_and_every_view_draws(viewer, tmp_pa
     failed_view = f"{FAILED['method']} {FAILED['load_N'] / 1e3:g}kN"
     shares = {(tab, name): content_share(rgb) for tab, by_name in shots.items() for name, rgb in by_name.items()}
     print(shares)
-    if os.environ.get("TCONTACT_SHOTS"):
-        from PIL import Image
-
-        for (tab, name), _ in shares.items():
-            Image.fromarray(shots[tab][name]).save(Path(os.environ["TCONTACT_SHOTS"]) / f"{tab}_{name[:20]}.png")
     for (_, name), share in shares.items():
-        # An empty view still prints "No data available." (about 0.3 % of its pixels).
+        assert share > 0.01 or name.startswith(failed_view + ":"), f"{name}: nothing drawn ({share:.1%})"
+    for name, rgb in shots["patches"].items():
+        # Pressure colours: the patch (grid) and the colour bar (every method). An empty view
+        # only prints "No data available." in grey.
+        coloured = float((colormap_positions(rgb) > 0.05).mean())
+        print(f"{name}: {coloured:.2%} in pressure colours")
         if name.startswith(failed_view + ":"):
-            assert share < 0.006, f"{name}: the failed case must leave the view empty, {share:.1%} drawn"
+            assert coloured < 0.001, f"{name}: the failed case must leave the view empty, {coloured:.2%} coloured"
         else:
-            assert share > 0.01, f"{name}: nothing drawn ({share:.1%})"
+            assert coloured > 0.002, f"{name}: no pressure colours ({coloured:.2%})"
     (pmax,) = shots["p_max"].values()
     for method in METHODS:
         # A line across the plot, not the (white) time cursor: drawn over a third of the width.
         cols = colour_columns(pmax, style.method_color(method))
         assert cols.size and np.ptp(cols) > pmax.shape[1] / 3, f"no {method} line across the p_max plot"
-    grid_60 = next(rgb for name, rgb in shots["patches"].items() if name.startswith("grid 60kN:"))
-    assert (colormap_positions(grid_60) > 0.3).mean() > 0.01, "the grid patch shows no pressure colours"
+    def coloured(prefix: str) -> float:
+        rgb = next(rgb for name, rgb in shots["patches"].items() if name.startswith(prefix))
+        return float((colormap_positions(rgb) > 0.05).mean())
+
+    # Hertz has no field (its view: outline and colour bar); the grid view adds its pressure map.
+    assert coloured("grid 60kN:") > 3 * coloured("hertz 60kN:"), "the grid patch shows no pressure map"
 
 
 def test_wheel_rail_solve_recording_opens_and_every_view_draws(viewer, tmp_path, rerun_strict):

@@ -213,7 +213,8 @@ def log_surface(
     (the undeformed gap, a callable on broadcast arrays) where given, else flat. Results
     without a pressure field are skipped. The gap is exaggerated vertically (see
     :func:`surface_mesh`); the factor is logged on the entity as ``vertical_exaggeration``
-    and returned (None when nothing was logged), so that a view can state it in its name.
+    and returned (None when nothing was logged or the surface is flat), so that a view can
+    state it in its name.
     ``pressure_range`` [Pa]: colour range of the texture (default as :func:`log_patch`).
     """
     rec = resolve(recording)
@@ -229,6 +230,7 @@ def log_surface(
     else:
         height = np.zeros(field.shape)
     positions, triangles, texcoords, exaggeration = surface_mesh(field, height, vertices_per_axis=vertices_per_axis)
+    flat = not np.any(height)
     # The gap opens upwards: z up, x and y as in the pressure images.
     rec.log(ent.SURFACE, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log(
@@ -242,7 +244,7 @@ def log_surface(
         rr.AnyValues(vertical_exaggeration=exaggeration, height="deformed gap h - delta + u [mm]"),
         static=static,
     )
-    return exaggeration
+    return None if flat else exaggeration
 
 
 def log_contact(
