@@ -48,10 +48,19 @@ def centre_cuts(result: ContactResult, x: np.ndarray | None = None, y: np.ndarra
 
 
 def map_result(results: Sequence[ContactResult]) -> ContactResult | None:
-    """The result whose field is drawn as the map: the grid solution if any, else the first field."""
+    """The result whose field is drawn as the map: the grid solution if any, else the first
+    field, else the first closed form (Hertz) evaluated on a grid
+    (:func:`tcontact.fields_export.closed_form_field`)."""
+    from dataclasses import replace
+
+    from ..fields_export import closed_form_field
+
     with_field = [r for r in results if r.pressure is not None]
     grid = [r for r in with_field if r.method.split("_")[0] == "grid"]
-    return (grid or with_field or [None])[0]
+    if grid or with_field:
+        return (grid or with_field)[0]
+    closed = [r for r in results if r.summary.semi_axis_x > 0 and r.summary.semi_axis_y > 0]
+    return replace(closed[0], pressure=closed_form_field(closed[0])) if closed else None
 
 
 def _outlines(result: ContactResult) -> list[np.ndarray]:
@@ -77,7 +86,8 @@ def _draw_map(fig, ax, shown: ContactResult | None, results, pressure_range, hea
                           vmax=pressure_range[1] / 1e6, interpolation="nearest")
         cbar = fig.colorbar(image, ax=ax, shrink=0.9)
         cbar.set_label(f"p [MPa] ({style.range_text(pressure_range)})")
-    for res in results:
+    others = [r for r in results if shown is None or r.method != shown.method]
+    for res in ([shown] if shown is not None else []) + others:
         label = "contact set" if res is shown else res.method
         color = (0.0, 0.0, 0.0) if res is shown else style.paper_color(res.method)
         for k, strip in enumerate(_outlines(res)):
@@ -119,8 +129,9 @@ def report_figure(
     for k, row in enumerate(patches):
         ax_map, ax_x, ax_y = axes[k]
         shown = map_result(row)
+        closed = shown is not None and all(r.pressure is None for r in row)
         heading = (patch_titles[k] if patch_titles else f"patch {k}") + (
-            f": pressure of {shown.method}" if shown is not None else ": outlines")
+            f": pressure of {shown.method}" + (" (closed form)" if closed else "") if shown is not None else ": outlines")
         _draw_map(fig, ax_map, shown, row, pressure_range, heading)
         for res in row:
             xs, px, ys, py = centre_cuts(res)

@@ -38,10 +38,16 @@ def check_output_arguments(args: argparse.Namespace) -> None:
         raise InvalidInputError(f"--fields {fields!r}: the file name must end in .npz or .csv")
 
 
+#: Characters per line of a figure title.
+TITLE_WIDTH = 120
+
+
 def case_title(inputs: Mapping[str, object], methods: Sequence[str]) -> str:
-    """A figure title: the inputs (label with unit = value) and the methods solved."""
+    """A figure title: the inputs (label with unit = value), wrapped, and the methods solved."""
+    import textwrap
+
     text = ", ".join(f"{k} = {v}" for k, v in inputs.items())
-    return f"{text}\nmethods: {', '.join(methods)}"
+    return "\n".join([*textwrap.wrap(text, TITLE_WIDTH), f"methods: {', '.join(methods)}"])
 
 
 def write_outputs(args: argparse.Namespace, patches, *, title: str, patch_titles=None) -> list[Path]:
