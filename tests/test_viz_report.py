@@ -108,3 +108,29 @@ def test_solve_png_and_fields_from_the_command_line(tmp_path, capsys):
     assert len(lines) == 1 + 2 * data["grid_pressure_MPa"].size  # Hertz on the grid's cells
     assert main(["solve", "--rx", "460", "--ry", "300", "--load", "100kN", "--fields", str(tmp_path / "f.txt")]) == 3
     assert "must end in .npz or .csv" in capsys.readouterr().err
+
+
+def test_a_closed_form_alone_is_drawn_as_its_pressure_map(results):
+    from tcontact.viz.report import report_figure
+
+    _, hertz = results
+    fig = report_figure([[hertz]], title="Hertz only")
+    (image,) = fig.axes[0].get_images()
+    # The semi-ellipsoid sampled on 101 × 101 points peaks within 0.1 % of p_max (a point sits
+    # on the centre), and its contact set has the ellipse's area π a b within 3 %.
+    s = hertz.summary
+    assert image.get_array().max() == pytest.approx(s.p_max / 1e6, rel=1e-3)
+    x0, x1, y1, y0 = image.get_extent()
+    cell = (x1 - x0) / image.get_array().shape[1] * (y1 - y0) / image.get_array().shape[0]
+    area = (~image.get_array().mask).sum() * cell
+    assert area == pytest.approx(np.pi * s.semi_axis_x * s.semi_axis_y * 1e6, rel=0.03)
+
+
+@pytest.mark.parametrize("p_max_mpa", [0.9, 99.0, 1212.5, 1300.0, 5106.3, 6630.0])
+def test_pressure_ceiling_covers_the_peak_with_two_significant_digits(p_max_mpa):
+    from tcontact.viz.style import pressure_ceiling
+
+    top = pressure_ceiling(p_max_mpa * 1e6) / 1e6
+    assert p_max_mpa <= top <= 1.1 * p_max_mpa + 1e-9
+    mantissa = top / 10 ** np.floor(np.log10(top))
+    assert round(mantissa * 10) == pytest.approx(mantissa * 10, abs=1e-9)

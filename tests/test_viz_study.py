@@ -107,3 +107,25 @@ def test_patches_are_logged_per_case_and_cleared_where_the_case_failed(study):
                if any("Clear" in n for n in rb.schema.names)]
     times = [r["shift_mm"].total_seconds() for rb in cleared for r in rb.to_pylist()]
     assert times == [0.0], "the failed case (grid, 0 mm, 100 kN) must clear its patch view"
+
+
+def test_the_load_axis_only_on_request(study, tmp_path):
+    from tcontact.sweep.recording import record_study
+
+    _, table, spec = study
+    path = tmp_path / "by_load.rrd"
+    rec = rr.RecordingStream("tcontact-sweep")
+    rec.save(path)
+    record_study(table, spec, tmp_path / "no-fields", rec, fields=False, axis="load_N")
+    rec.flush()
+    rec.disconnect()
+    schema = rr.chunk.RrdReader(str(path)).store().schema()
+    assert any("load_N" in str(c) for c in schema.index_columns())
+    assert not any("shift_mm" in str(c) for c in schema.index_columns())
+    # Along the load, the shifts make the groups: one series per method and shift.
+    entities = set(schema.entity_paths())
+    assert {f"/study/p_max_MPa/{m}/shift{s:g}mm" for m in METHODS for s in SHIFTS_MM} <= entities
+    from tcontact.errors import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match="recording axis"):
+        record_study(table, spec, tmp_path, rec, axis="poisson")
