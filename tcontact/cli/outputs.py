@@ -31,6 +31,11 @@ def add_output_arguments(p: argparse.ArgumentParser) -> None:
 
 def check_output_arguments(args: argparse.Namespace) -> None:
     """Refuse bad file names before anything is solved (exit status 3)."""
+    rrd = getattr(args, "rrd", None)
+    if rrd and Path(rrd).suffix != ".rrd":
+        raise InvalidInputError(f"--rrd {rrd!r}: the recording file name must end in .rrd")
+    if getattr(args, "serve", False) and (rrd or getattr(args, "connect", None)):
+        raise InvalidInputError("--serve cannot be combined with --rrd or --connect: give one of them")
     if getattr(args, "png", None) and Path(args.png).suffix.lower() != ".png":
         raise InvalidInputError(f"--png {args.png!r}: the figure's file name must end in .png")
     fields = getattr(args, "fields", None)
