@@ -30,12 +30,17 @@ def add_output_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def check_output_arguments(args: argparse.Namespace) -> None:
-    """Refuse bad file names before anything is solved (exit status 3)."""
+    """Refuse bad --png/--fields/--rrd file names before anything is solved (exit status 3)."""
+    from .common import check_output_file
+
     rrd = getattr(args, "rrd", None)
     if rrd and Path(rrd).suffix != ".rrd":
         raise InvalidInputError(f"--rrd {rrd!r}: the recording file name must end in .rrd")
     if getattr(args, "serve", False) and (rrd or getattr(args, "connect", None)):
         raise InvalidInputError("--serve cannot be combined with --rrd or --connect: give one of them")
+    for option in ("png", "fields"):
+        if getattr(args, option, None):
+            check_output_file(getattr(args, option), f"--{option}")
     if getattr(args, "png", None) and Path(args.png).suffix.lower() != ".png":
         raise InvalidInputError(f"--png {args.png!r}: the figure's file name must end in .png")
     fields = getattr(args, "fields", None)
@@ -81,7 +86,7 @@ def wheel_rail_inputs(args: argparse.Namespace, *, shift: float, load: float) ->
         "wheel": args.wheel,
         "rail": args.rail,
         "lateral shift [mm]": f"{shift * 1e3:+g}",
-        f"load Q ({args.load_component}) [kN]": f"{load / 1e3:g}",
+        f"load Q ({args.load_component or 'vertical'}) [kN]": f"{load / 1e3:g}",
         "inclination": args.inclination,
         "wheel radius [mm]": args.wheel_radius,
     }
