@@ -82,13 +82,15 @@ def write_outputs(args: argparse.Namespace, patches, *, title: str, patch_titles
 
 def wheel_rail_inputs(args: argparse.Namespace, *, shift: float, load: float) -> dict[str, object]:
     """Summary and title inputs of a wheel/rail solve, railway units in the labels."""
+    from .geometry import option
+
     return {
         "wheel": args.wheel,
         "rail": args.rail,
         "lateral shift [mm]": f"{shift * 1e3:+g}",
         f"load Q ({args.load_component or 'vertical'}) [kN]": f"{load / 1e3:g}",
-        "inclination": args.inclination,
-        "wheel radius [mm]": args.wheel_radius,
+        "inclination": option(args, "inclination"),
+        "wheel radius [mm]": option(args, "wheel_radius"),
     }
 
 
