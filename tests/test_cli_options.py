@@ -128,11 +128,12 @@ def test_solve_rrd_paths_are_checked_before_solving(cli, tmp_path):
 # ---------------------------------------------------------------------------- solve, wheel/rail
 
 
-def test_wheel_rail_refuses_quadratic_and_recording_options(cli, tmp_path):
+def test_wheel_rail_refuses_quadratic_options_and_records(cli, tmp_path):
     rx = cli("solve", *WHEEL, "--method", "hertz", "--rx", "300")
     assert rx.returncode == 2 and "--rx cannot be combined with --wheel" in rx.stderr
+    # --rrd records a wheel/rail solve (its content: tests/test_viz_cli.py).
     rrd = cli("solve", *WHEEL, "--method", "hertz", "--rrd", str(tmp_path / "w.rrd"))
-    assert rrd.returncode == 2 and "--rrd" in rrd.stderr and not (tmp_path / "w.rrd").exists()
+    assert rrd.returncode == 0 and (tmp_path / "w.rrd").stat().st_size > 0
 
 
 def test_wheel_rail_geometry_options_move_the_contact(cli):
