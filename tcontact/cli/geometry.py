@@ -212,6 +212,7 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings,
     hide the rows of the others.
     """
     from .common import contact_modulus, positive, si
+    from .outputs import record_and_write_wheel_rail
 
     wheel, rail = profiles_from(args)
     shift = si(args.shift, "length", "--shift") if args.shift is not None else 0.0
@@ -222,6 +223,7 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings,
     settings = replace(settings, allow_unconverged=True)
     rows = []
     status = 0
+    solved = []
     for method in methods:
         try:
             with warnings.catch_warnings():
@@ -251,8 +253,11 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings,
             for row, patch_result in zip(records, result.results):
                 row.update(subsurface_record(patch_result, parse_depths(args.depth), float(args.poisson)))
         rows += records
+        solved.append(result)
     extra = list(SUBSURFACE_COLUMNS) if getattr(args, "subsurface", False) else []
     print_wheel_rail_rows(rows, args.json, SOLVE_COLUMNS + extra)
+    # --rrd/--connect/--serve and --png/--fields (tcontact.cli.outputs).
+    record_and_write_wheel_rail(args, solved, shift=shift, load=load, methods=methods)
     return status
 
 
