@@ -23,7 +23,7 @@ import importlib
 _EXPORTS = {
     "log_patch": "fields",
     "log_surface": "fields",
-    "log_contact": "fields",
+    "log_contact": "contact",
     "log_convergence": "series",
     "ConvergenceLogger": "series",
     "log_sweep_case": "series",

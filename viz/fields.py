@@ -245,23 +245,3 @@ def log_surface(
         static=static,
     )
     return None if flat else exaggeration
-
-
-def log_contact(
-    result: ContactResult,
-    recording: rr.RecordingStream | None = None,
-    *,
-    name: str | None = None,
-    gap=None,
-    pressure_range: tuple[float, float] | None = None,
-) -> None:
-    """Log a final result: :func:`log_patch`, :func:`log_surface` and, if any, its convergence."""
-    from .series import log_convergence
-
-    rec = resolve(recording)
-    if rec is None:
-        return
-    log_patch(result, rec, name=name, pressure_range=pressure_range)
-    log_surface(result, rec, name=name, gap=gap, pressure_range=pressure_range)
-    if result.convergence is not None:
-        log_convergence(result.convergence, rec, name=name or result.method)

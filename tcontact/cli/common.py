@@ -149,3 +149,14 @@ def format_table(rows: Sequence[dict], columns: Sequence[tuple[str, str, str]]) 
     out.append("  ".join("-" * w for w in widths))
     out += ["  ".join(c.rjust(w) for c, w in zip(line, widths)) for line in cells]
     return "\n".join(out)
+
+
+#: Defaults of the wheel/rail options, applied where the option was not given (so that a
+#: given option can be told from a default one, e.g. to refuse it on a quadratic gap).
+WHEEL_RAIL_DEFAULTS = {"wheel_radius": "460", "inclination": "1/40", "roll": "0", "gauge": "1435"}
+
+
+def option(args: argparse.Namespace, name: str) -> str:
+    """The text of a wheel/rail option as given, else its default (:data:`WHEEL_RAIL_DEFAULTS`)."""
+    value = getattr(args, name, None)
+    return WHEEL_RAIL_DEFAULTS[name] if value is None else value

@@ -21,7 +21,8 @@ from ..geometry.gap import solve_wheel_rail
 from ..results import RESULT_COLUMNS
 from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..units import parse_quantity, parse_ratio, parse_values
-from .common import failure_status, format_table, mark_unconverged, print_json
+from .common import failure_status, format_table, mark_unconverged, option, print_json
+from .outputs import record_and_write_wheel_rail
 
 COLUMNS = [
     ("shift_mm", "shift [mm]", "+.2f"),
@@ -39,7 +40,6 @@ COLUMNS = [
 
 #: Defaults of the wheel/rail options (railway units as typed on the command line). The
 #: options themselves default to None, so that a quadratic solve can refuse them when given.
-WHEEL_RAIL_DEFAULTS = {"wheel_radius": "460", "inclination": "1/40", "roll": "0", "gauge": "1435"}
 #: The wheel/rail-only options of ``tcontact solve``: (attribute, option).
 WHEEL_RAIL_ONLY = (
     ("shift", "--shift"),
@@ -68,12 +68,6 @@ def add_wheel_rail_arguments(p: argparse.ArgumentParser, *, shift_help: str) -> 
         default=None,
         help="a rail file stored inclined (e.g. 1/40 for CONTACT's MBench .prr): un-incline it on reading",
     )
-
-
-def option(args: argparse.Namespace, name: str) -> str:
-    """The text of a wheel/rail option as given, else its default (:data:`WHEEL_RAIL_DEFAULTS`)."""
-    value = getattr(args, name, None)
-    return WHEEL_RAIL_DEFAULTS[name] if value is None else value
 
 
 def profile_path_check(text: str, what: str) -> None:
@@ -212,7 +206,6 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings,
     hide the rows of the others.
     """
     from .common import contact_modulus, positive, si
-    from .outputs import record_and_write_wheel_rail
 
     wheel, rail = profiles_from(args)
     shift = si(args.shift, "length", "--shift") if args.shift is not None else 0.0

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from ..errors import InvalidInputError
 from ..fields_export import FORMATS
+from .common import check_output_file, option
 
 
 def add_output_arguments(p: argparse.ArgumentParser) -> None:
@@ -31,16 +32,15 @@ def add_output_arguments(p: argparse.ArgumentParser) -> None:
 
 def check_output_arguments(args: argparse.Namespace) -> None:
     """Refuse bad --png/--fields/--rrd file names before anything is solved (exit status 3)."""
-    from .common import check_output_file
 
     rrd = getattr(args, "rrd", None)
     if rrd and Path(rrd).suffix != ".rrd":
         raise InvalidInputError(f"--rrd {rrd!r}: the recording file name must end in .rrd")
     if getattr(args, "serve", False) and (rrd or getattr(args, "connect", None)):
         raise InvalidInputError("--serve cannot be combined with --rrd or --connect: give one of them")
-    for option in ("png", "fields"):
-        if getattr(args, option, None):
-            check_output_file(getattr(args, option), f"--{option}")
+    for name in ("png", "fields"):
+        if getattr(args, name, None):
+            check_output_file(getattr(args, name), f"--{name}")
     if getattr(args, "png", None) and Path(args.png).suffix.lower() != ".png":
         raise InvalidInputError(f"--png {args.png!r}: the figure's file name must end in .png")
     fields = getattr(args, "fields", None)
@@ -82,8 +82,6 @@ def write_outputs(args: argparse.Namespace, patches, *, title: str, patch_titles
 
 def wheel_rail_inputs(args: argparse.Namespace, *, shift: float, load: float) -> dict[str, object]:
     """Summary and title inputs of a wheel/rail solve, railway units in the labels."""
-    from .geometry import option
-
     return {
         "wheel": args.wheel,
         "rail": args.rail,
