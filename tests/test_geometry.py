@@ -9,7 +9,7 @@ import pytest
 from tcontact.errors import InvalidInputError, NoContactError
 from tcontact.geometry.installation import Installation, gauge_point, installed_rail, taping_line_position
 from tcontact.geometry.profiles import circle_profile, s1002, uic60
-from tcontact.geometry.search import contact_search, shift_range
+from tcontact.geometry.search import contact_search
 
 MM = 1e-3
 
@@ -116,10 +116,6 @@ def test_no_contact_and_bad_input():
         Installation(wheel_radius=46.0)
     with pytest.raises(InvalidInputError, match="not a rail"):
         contact_search(s1002(), s1002())
-    assert shift_range("-1:1:0.5") == pytest.approx([-1e-3, -0.5e-3, 0.0, 0.5e-3, 1e-3])
-    assert shift_range("3") == pytest.approx([3e-3])
-    with pytest.raises(InvalidInputError, match="cannot read shifts"):
-        shift_range("1:2:0")
 
 
 def test_cli_geometry_json(capsys):

@@ -15,7 +15,7 @@ import re
 
 from ..errors import InvalidInputError
 from ..results import RESULT_COLUMNS
-from ..units import parse_length, parse_ratio
+from ..units import parse_length, parse_ratio, parse_values
 from .common import format_table, print_json
 
 COLUMNS = [
@@ -111,10 +111,10 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..errors import NoContactError
-    from ..geometry.search import contact_search, shift_range
+    from ..geometry.search import contact_search
 
     wheel, rail = profiles_from(args)
-    shifts = shift_range(args.shift or "0")
+    shifts = parse_values(args.shift or "0", "length", "--shift")
     max_clearance = parse_length(args.max_clearance) if args.max_clearance else math.inf
     rows = []
     status = 0

@@ -17,6 +17,9 @@ import argparse
 import sys
 
 from ..errors import InvalidInputError
+from ..sweep.execute import run_study
+from ..sweep.study import load_study, study_from_mapping
+from ..viz.recording import add_recording_arguments, recording_from_args
 
 EXIT_CASES_FAILED = 5
 EXIT_INTERRUPTED = 130
@@ -61,12 +64,7 @@ def add_parser(subparsers) -> None:
     ex.add_argument("--workers", type=int, help="start a local Dask cluster of N worker processes")
     ex.add_argument("--inline", action="store_true", help="run every case in this process")
     e.add_argument("--chunk", type=int, help="cases per task (default: automatic)")
-    try:
-        from ..viz.recording import add_recording_arguments
-    except ImportError:  # viz not installed: no recording options
-        pass
-    else:
-        add_recording_arguments(p)
+    add_recording_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -101,8 +99,6 @@ def _check_counts(args: argparse.Namespace) -> None:
 
 
 def _study(args: argparse.Namespace):
-    from ..sweep.study import load_study, study_from_mapping
-
     overrides = overrides_from(args)
     if args.study:
         return load_study(args.study, overrides)
@@ -111,8 +107,6 @@ def _study(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..sweep.execute import run_study
-
     _check_counts(args)
     study = _study(args)
     executor = "inline" if args.inline else "dask" if (args.scheduler or args.workers) else "local"
@@ -134,10 +128,16 @@ def run(args: argparse.Namespace) -> int:
     done = report.skipped + len(report.computed)
     print(
         f"{done}/{report.total} cases stored ({report.skipped} already there, {len(report.computed)} "
-        f"computed, {len(report.failed)} failed, {report.lost} lost) in {report.wall_s:.1f} s"
+        f"computed, {report.lost} lost) in {report.wall_s:.1f} s"
         + (f" on {report.executor}" if report.executor else ""),
         file=sys.stderr,
     )
+    if report.failed_stored:
+        print(
+            f"{len(report.failed_stored)} stored cases failed ({len(report.failed)} of them computed by this run): "
+            "their rows say why (status, error)",
+            file=sys.stderr,
+        )
     print(f"results: {report.out_dir / 'results.parquet'}", file=sys.stderr)
     if report.interrupted:
         print("interrupted: run the same command again to compute the missing cases", file=sys.stderr)
@@ -145,14 +145,8 @@ def run(args: argparse.Namespace) -> int:
     if report.lost:
         print("some cases were lost to worker failures: run the same command again", file=sys.stderr)
         return EXIT_CASES_FAILED
-    return EXIT_CASES_FAILED if report.failed else 0
+    return EXIT_CASES_FAILED if report.failed_stored else 0
 
 
 def _recording(args: argparse.Namespace):
-    import contextlib
-
-    try:
-        from ..viz.recording import recording_from_args
-    except ImportError:
-        return contextlib.nullcontext(None)
     return recording_from_args(args, application_id="tcontact-sweep")

@@ -16,7 +16,7 @@ radius r = R0 + F(u_wheel) and the signed lateral radii of wheel and rail (profi
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -151,101 +151,86 @@ def contact_search(
     rail_t = installed_rail(rail, installation)
     wheel_t = installed_wheel(wheel, rail, installation)
     lo, hi = overlap(wheel_t, rail_t)
-    n = int(math.ceil((hi - lo) / step)) + 1
-    y = np.linspace(lo, hi, n)
+    y = np.linspace(lo, hi, int(math.ceil((hi - lo) / step)) + 1)
 
     def raw_gap(t):
         return rail_t.surface(t)[0] - wheel_t.surface(t)[0]
 
     g = raw_gap(y)
+    peaks = _gap_minima(y, g, prominence, installation)
+    refined = [_refine_minimum(raw_gap, y[k - 1], y[k + 1]) for k in peaks]
+    g0 = _lowering(min(v for _, v in refined), y, g, installation)
+    # Basins: from each minimum to the highest gap between it and its neighbouring minima.
+    bounds = [0, *(int(a + np.argmax(g[a : b + 1])) for a, b in zip(peaks, peaks[1:])), y.size - 1]
+    wheel_low = PlacedProfile(wheel_t.profile, wheel_t.angle, wheel_t.y_offset, g0)
+    points = [
+        _point(wheel, rail, rail_t, wheel_low, installation, yc, max(gc - g0, 0.0),
+               (float(y[bounds[j]]), float(y[bounds[j + 1]])))
+        for j, (yc, gc) in enumerate(refined)
+    ]
+    points.sort(key=lambda p: (p.clearance, p.y_track))
+    points = [_with_index(p, i) for i, p in enumerate(points)]
+    return ContactSearch(tuple(points), installation, wheel_low, rail_t, y, g - g0)
+
+
+def _gap_minima(y: np.ndarray, g: np.ndarray, prominence: float, installation: Installation) -> np.ndarray:
+    """Indices of the sampled gap's local minima, increasing; NoContactError if it has none inside."""
     peaks, _ = find_peaks(-g, prominence=prominence)
     k_min = int(np.argmin(g))
-    if k_min in (0, n - 1) or (peaks.size == 0):
+    if k_min in (0, y.size - 1) or (peaks.size == 0):
         side = "gauge" if k_min == 0 else "field"
         raise NoContactError(
             f"no contact within the profiles at shift {installation.shift / MM:+.3g} mm: the smallest "
             f"vertical gap lies at the {side}-side end of their common range "
             f"(y = {y[k_min] / MM:.2f} mm); the wheel would touch beyond the profiles"
         )
-    refined = []
-    for k in peaks:
-        res = minimize_scalar(
-            lambda t: float(raw_gap(t)), bounds=(y[k - 1], y[k + 1]), method="bounded",
-            options={"xatol": 1e-11},
+    return np.sort(peaks)
+
+
+def _refine_minimum(raw_gap, lo: float, hi: float) -> tuple[float, float]:
+    """(y, gap) [m] of the gap's minimum in [lo, hi] by bounded scalar minimisation."""
+    res = minimize_scalar(lambda t: float(raw_gap(t)), bounds=(lo, hi), method="bounded", options={"xatol": 1e-11})
+    return float(res.x), float(res.fun)
+
+
+def _lowering(g0: float, y: np.ndarray, g: np.ndarray, installation: Installation) -> float:
+    """How far the wheel is lowered [m]: onto the rail (g0, the smallest raw gap) or kept at its height."""
+    if installation.wheel_height is None:
+        return g0
+    # The wheel stays where it was put: raw gaps are measured from z_offset = wheel_height.
+    g_min = g0 - installation.wheel_height
+    if g_min < -1e-9:
+        k = int(np.argmin(g))
+        raise InvalidInputError(
+            f"the wheel and rail profiles interpenetrate by {-g_min / MM:.4g} mm at zero load "
+            f"(track y = {y[k] / MM:.2f} mm) with the wheel at height {installation.wheel_height / MM:g} mm: "
+            "lift the wheel (wheel_height) or leave it None to lower it onto the rail"
         )
-        refined.append((float(res.x), float(res.fun)))
-    g0 = min(v for _, v in refined)
-    if installation.wheel_height is not None:
-        # The wheel stays where it was put: raw gaps are measured from z_offset = wheel_height.
-        g_min = g0 - installation.wheel_height
-        if g_min < -1e-9:
-            k = int(np.argmin(g))
-            raise InvalidInputError(
-                f"the wheel and rail profiles interpenetrate by {-g_min / MM:.4g} mm at zero load "
-                f"(track y = {y[k] / MM:.2f} mm) with the wheel at height {installation.wheel_height / MM:g} mm: "
-                "lift the wheel (wheel_height) or leave it None to lower it onto the rail"
-            )
-        g0 = installation.wheel_height
-    # Basins: from each minimum to the highest gap between it and its neighbouring minima.
-    order = np.argsort(peaks)
-    peaks = peaks[order]
-    refined = [refined[i] for i in order]
-    bounds = [0]
-    for a, b in zip(peaks, peaks[1:]):
-        bounds.append(int(a + np.argmax(g[a : b + 1])))
-    bounds.append(n - 1)
-    wheel_low = PlacedProfile(wheel_t.profile, wheel_t.angle, wheel_t.y_offset, g0)
-    points = []
-    for j, (yc, gc) in enumerate(refined):
-        zr, slope, u_rail = rail_t.surface(yc)
-        _, _, u_wheel = wheel_low.surface(yc)
-        u_rail, u_wheel = float(u_rail), float(u_wheel)
-        trusted = bool(wheel.curvature_trusted(u_wheel)) and bool(rail.curvature_trusted(u_rail))
-        points.append(
-            ContactPoint(
-                index=-1,
-                y_track=yc,
-                z_track=float(zr),
-                y_wheel=u_wheel,
-                y_rail=u_rail,
-                contact_angle=math.atan(-float(slope)),
-                rolling_radius=installation.wheel_radius + float(wheel.z(u_wheel)),
-                wheel_radius=float(wheel.radius(u_wheel)),
-                rail_radius=float(rail.radius(u_rail)),
-                clearance=max(gc - g0, 0.0),
-                basin=(float(y[bounds[j]]), float(y[bounds[j + 1]])),
-                curvature_trusted=trusted,
-            )
-        )
-    points.sort(key=lambda p: (p.clearance, p.y_track))
-    points = [_with_index(p, i) for i, p in enumerate(points)]
-    return ContactSearch(tuple(points), installation, wheel_low, rail_t, y, g - g0)
+    return installation.wheel_height
+
+
+def _point(wheel: Profile, rail: Profile, rail_t: PlacedProfile, wheel_low: PlacedProfile,
+           installation: Installation, yc: float, clearance: float, basin: tuple[float, float]) -> ContactPoint:
+    """The contact point at track y ``yc`` [m] (index set later)."""
+    zr, slope, u_rail = rail_t.surface(yc)
+    _, _, u_wheel = wheel_low.surface(yc)
+    u_rail, u_wheel = float(u_rail), float(u_wheel)
+    trusted = bool(wheel.curvature_trusted(u_wheel)) and bool(rail.curvature_trusted(u_rail))
+    return ContactPoint(
+        index=-1,
+        y_track=yc,
+        z_track=float(zr),
+        y_wheel=u_wheel,
+        y_rail=u_rail,
+        contact_angle=math.atan(-float(slope)),
+        rolling_radius=installation.wheel_radius + float(wheel.z(u_wheel)),
+        wheel_radius=float(wheel.radius(u_wheel)),
+        rail_radius=float(rail.radius(u_rail)),
+        clearance=clearance,
+        basin=basin,
+        curvature_trusted=trusted,
+    )
 
 
 def _with_index(p: ContactPoint, i: int) -> ContactPoint:
-    from dataclasses import replace
-
     return replace(p, index=i)
-
-
-def shift_range(text: str) -> list[float]:
-    """Shifts [m] from "−10:10:1" (start:stop:step, stop included), "3" or "1,2,5" (mm)."""
-    text = text.strip()
-    try:
-        if ":" in text:
-            parts = [float(v) for v in text.split(":")]
-            if len(parts) == 2:
-                parts.append(1.0)
-            if len(parts) != 3 or parts[2] == 0:
-                raise ValueError
-            start, stop, step = parts
-            count = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if count < 1 or count > 10000:
-                raise ValueError
-            return [(start + i * step) * MM for i in range(count)]
-        return [float(v) * MM for v in text.split(",") if v.strip()]
-    except ValueError as exc:
-        raise InvalidInputError(
-            f"cannot read shifts {text!r}: expected start:stop:step in mm (e.g. -10:10:1), "
-            "one value or a comma-separated list"
-        ) from exc

@@ -11,14 +11,16 @@ fields; :class:`StudyStore` keeps each finished case in the study folder with at
 writes, so a rerun of the same study computes only the missing cases. See docs/sweeps.md.
 """
 
-from .cases import Case, CaseResult, GridSpec, run_case, run_cases
+from .cases import Case, CaseResult, GridSpec, run_case, run_cases, solve_case
+from .comparison import compare_rows, main_patch_rows
 from .execute import StudyReport, chunk_cases, run_study
-from .paper import paper_study, run_paper_study
+from .paper import PAPER_TABLE_1, paper_study, run_paper_study, table_1
 from .store import COLUMN_NAMES, StudyStore
-from .study import Study, load_study, parse_values, study_from_mapping
+from .study import Study, load_study, study_from_mapping
 
 __all__ = [
     "COLUMN_NAMES",
+    "PAPER_TABLE_1",
     "Case",
     "CaseResult",
     "GridSpec",
@@ -26,12 +28,15 @@ __all__ = [
     "StudyReport",
     "StudyStore",
     "chunk_cases",
+    "compare_rows",
     "load_study",
+    "main_patch_rows",
     "paper_study",
-    "parse_values",
     "run_case",
     "run_cases",
     "run_paper_study",
     "run_study",
+    "solve_case",
     "study_from_mapping",
+    "table_1",
 ]

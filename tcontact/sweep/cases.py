@@ -31,8 +31,12 @@ from ..errors import (
     TContactError,
     require_finite_positive,
 )
+from ..gaps import QuadraticGap
 from ..materials import STEEL, Material, combined_modulus
+from ..normal.grid import GridSettings
+from ..normal.methods import NormalProblem, solve
 from ..results import ContactResult, result_record
+from .wheel_rail import profile_digest, solve_wheel_rail_case
 
 #: Bump when the meaning of a case's inputs or of a row changes: old stored cases are then
 #: recomputed instead of being taken for results of the new code.
@@ -40,6 +44,8 @@ CASE_SCHEMA = 1
 
 #: Methods whose result depends on the grid settings of a case.
 GRID_METHODS = frozenset({"grid"})
+#: Methods whose result depends on the strip count of a case.
+STRIP_METHODS = frozenset({"strip", "kp", "kpec"})
 
 STATUS_OK = "ok"
 STATUS_NOT_CONVERGED = "not_converged"
@@ -70,10 +76,8 @@ class GridSpec:
         # GridSettings checks the ranges; build it once so a bad spec fails at definition.
         self.settings()
 
-    def settings(self):
+    def settings(self) -> GridSettings:
         """The :class:`tcontact.normal.grid.GridSettings` of this spec."""
-        from ..normal.grid import GridSettings
-
         return GridSettings(
             cell=self.cell,
             cells=self.cells,
@@ -100,6 +104,7 @@ class Case:
             (e.g. ("inclination", 0.025), ("wheel_radius", 0.46)); empty = the standard one.
         material: material of both bodies.
         grid: grid-solver settings (used by the grid method only).
+        strips: strip count of the strip, kp and kpec methods (None: each method's default).
     """
 
     method: str
@@ -112,9 +117,13 @@ class Case:
     installation: tuple[tuple[str, float | str], ...] = ()
     material: Material = STEEL
     grid: GridSpec = field(default_factory=GridSpec)
+    strips: int | None = None
 
     def __post_init__(self) -> None:
         require_finite_positive("load", self.load, "N")
+        if self.strips is not None and (isinstance(self.strips, bool) or not isinstance(self.strips, int)
+                                        or self.strips < 3):
+            raise InvalidInputError(f"strips = {self.strips!r} must be an integer >= 3")
         quadratic = self.rx is not None or self.ry is not None
         wheel_rail = self.wheel is not None or self.rail is not None or self.shift is not None
         if quadratic == wheel_rail:
@@ -144,15 +153,19 @@ class Case:
     def inputs(self) -> dict:
         """The inputs that define the case, JSON-ready (SI values).
 
-        Grid settings count only for the methods that use them (:data:`GRID_METHODS`), so a
-        Hertz case stored by a study with other grid settings is still found.
+        Grid settings count only for the methods that use them (:data:`GRID_METHODS`), the
+        strip count only for :data:`STRIP_METHODS` and only when set, so a Hertz case stored by
+        a study with other grid settings is still found, and cases stored before the strip
+        count existed keep their ids.
         """
         d = asdict(self)
         if self.method not in GRID_METHODS:
             d.pop("grid")
+        if self.method not in STRIP_METHODS or self.strips is None:
+            d.pop("strips")
         d["installation"] = [list(p) for p in self.installation]
         for key in ("wheel", "rail"):
-            d[f"{key}_digest"] = _profile_digest(d[key])
+            d[f"{key}_digest"] = profile_digest(d[key])
         return d
 
     @property
@@ -160,14 +173,6 @@ class Case:
         """Hash of the inputs (and :data:`CASE_SCHEMA`): the key of a stored result."""
         text = json.dumps({"schema": CASE_SCHEMA, **self.inputs()}, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()[:20]
-
-
-def _profile_digest(name: str | None) -> str | None:
-    """Content hash of a profile file, so an edited file is not taken for the old one."""
-    if name is None or not os.path.isfile(name):
-        return None
-    with open(name, "rb") as fh:
-        return hashlib.sha256(fh.read()).hexdigest()[:16]
 
 
 @dataclass(frozen=True)
@@ -209,7 +214,8 @@ def input_columns(case: Case) -> dict:
     }
 
 
-def _result_columns(result: ContactResult) -> dict:
+def result_columns(result: ContactResult) -> dict:
+    """The row columns of one patch's result (railway units; non-finite floats as None)."""
     rec = result_record(result)
     cx, cy = rec.pop("centroid_mm")
     cells = rec.pop("cells") or [None, None]
@@ -238,34 +244,32 @@ def _field_arrays(result: ContactResult, patch: int) -> dict:
     }
 
 
-def _solve_quadratic(case: Case) -> list[tuple[ContactResult, dict]]:
-    from ..gaps import QuadraticGap
-    from ..normal.methods import NormalProblem, solve
+def method_options(case: Case) -> dict:
+    """Keyword options of ``case.method``: grid settings, or the strip count where one is set."""
+    if case.method in GRID_METHODS:
+        return {"settings": case.grid.settings()}
+    if case.method in STRIP_METHODS and case.strips is not None:
+        return {"strips": case.strips}
+    return {}
 
+
+def _solve_quadratic(case: Case) -> list[tuple[ContactResult, dict]]:
     gap = QuadraticGap(case.rx, case.ry)
     problem = NormalProblem(
         gap=gap,
         e_star=combined_modulus(case.material, case.material),
         load=case.load,
         curvatures=gap.curvatures,
-        options={"grid": {"settings": case.grid.settings()}},
+        options={case.method: method_options(case)},
     )
     return [(solve(problem, case.method), {})]
 
 
-#: Hook for the wheel/rail layer: ``solver(case) -> [(ContactResult, extra columns), ...]``,
-#: one entry per contact patch. Set by :mod:`tcontact.sweep.wheel_rail` when tcontact.geometry
-#: provides wheel/rail problems.
-WHEEL_RAIL_SOLVER = None
-
-
-def _solve_wheel_rail(case: Case) -> list[tuple[ContactResult, dict]]:
-    solver = WHEEL_RAIL_SOLVER
-    if solver is None:
-        from . import wheel_rail
-
-        solver = wheel_rail.solve_case
-    return solver(case)
+def solve_case(case: Case) -> list[tuple[ContactResult, dict]]:
+    """Solve ``case`` (raising on failure): [(ContactResult, extra row columns), ...] per patch."""
+    if case.kind == "quadratic":
+        return _solve_quadratic(case)
+    return solve_wheel_rail_case(case, method_options(case))
 
 
 def worker_name() -> str:
@@ -297,7 +301,7 @@ def run_case(case: Case) -> CaseResult:
     rows: list[dict] = []
     fields: dict = {}
     for k, (result, extra) in enumerate(solved):
-        rows.append({**common, "patch": k, "patches": len(solved), **_result_columns(result), **extra})
+        rows.append({**common, "patch": k, "patches": len(solved), **result_columns(result), **extra})
         fields.update(_field_arrays(result, k))
     if not rows:
         rows.append({**common, "patch": 0, "patches": 0})
@@ -307,7 +311,7 @@ def run_case(case: Case) -> CaseResult:
 def _solve(case: Case) -> tuple[str, str | None, list]:
     """(status, error message, [(result, extra columns), ...]) of one case."""
     try:
-        solved = _solve_quadratic(case) if case.kind == "quadratic" else _solve_wheel_rail(case)
+        solved = solve_case(case)
         status, error = STATUS_OK, None
     except NotConvergedError as exc:
         status, error = STATUS_NOT_CONVERGED, str(exc)
@@ -328,12 +332,8 @@ def run_cases(cases: list[Case]) -> list[CaseResult]:
 
 
 def prepare_worker() -> None:
-    """Initialise Taichi and compile the grid kernels once per process (idempotent)."""
+    """Initialise Taichi once per process (idempotent)."""
     from .. import backend
 
+    # The grid solver compiles its kernels on its first call and keeps that out of its wall time.
     backend.ensure_initialized()
-    try:
-        from ..normal.grid import _warm_up
-    except ImportError:  # pragma: no cover - the grid module renamed its warm-up
-        return
-    _warm_up()

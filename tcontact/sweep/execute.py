@@ -33,7 +33,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from .cases import STATUS_OK, Case, CaseResult, run_case, run_cases
+from .cases import STATUS_OK, Case, CaseResult, prepare_worker, run_case, run_cases
+from .plots import write_plots
+from .recording import record_study
 from .store import StudyStore
 from .study import Study
 
@@ -54,7 +56,9 @@ class StudyReport:
         total: cases in the study.
         skipped: cases found already stored (not recomputed).
         computed: ids of the cases computed and stored by this run, in finishing order.
-        failed: ids of stored cases (this run) whose status is not "ok".
+        failed: ids of the cases computed by this run whose status is not "ok".
+        failed_stored: ids of every stored case of the study whose status is not "ok",
+            whether this run or an earlier one computed it (what a resumed study holds).
         lost: cases whose task failed on the worker side (Dask: the task killed workers
             repeatedly; local pool: still failing after :data:`LOCAL_POOL_RETRIES` fresh
             pools); they are not stored and a rerun computes them.
@@ -70,6 +74,7 @@ class StudyReport:
     skipped: int = 0
     computed: list = field(default_factory=list)
     failed: list = field(default_factory=list)
+    failed_stored: list = field(default_factory=list)
     lost: int = 0
     retries: int = 0
     interrupted: bool = False
@@ -163,8 +168,6 @@ def _sigint_ignored():
 
 def _init_local_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from .cases import prepare_worker
-
     prepare_worker()
 
 
@@ -400,73 +403,104 @@ def run_study(
     # Threads for spawned workers are set from the local worker count; an external cluster's
     # workers keep their own environment.
     n_workers = 1 if executor == "inline" else (workers or processes or (os.cpu_count() or 1))
+    with _interrupts_as_keyboard(), _worker_environment(n_workers):
+        _compute(pending, store, report, _Run(executor, processes, scheduler, workers, chunk, progress, on_case,
+                                              ids if write_outputs else None, study.name))
+    report.failed_stored = [c for c in ids if store.is_done(c) and not _case_ok(store.read_case(c))]
+    if write_outputs:
+        _write_outputs(store, study, ids, report, recording)
+    report.wall_s = time.perf_counter() - start
+    return report
 
+
+def _case_ok(rows: list[dict]) -> bool:
+    return all(r.get("status") == STATUS_OK for r in rows)
+
+
+@dataclass(frozen=True)
+class _Run:
+    """How :func:`run_study` computes its pending cases (its arguments, bundled)."""
+
+    executor: str
+    processes: int | None
+    scheduler: str | None
+    workers: int | None
+    chunk: int | None
+    progress: bool
+    on_case: Callable[[CaseResult], None] | None
+    table_ids: list | None  # rewrite results.parquet every TABLE_REFRESH_S for these (None: never)
+    name: str
+
+
+def _compute(pending: list[Case], store: StudyStore, report: StudyReport, run: _Run) -> None:
+    """Compute and store ``pending``; Ctrl-C marks the report interrupted instead of raising."""
     bar = None
     runner = None
     cancel = False
-    with _interrupts_as_keyboard(), _worker_environment(n_workers):
-        try:
-            bar = _Progress(progress, report.total, report.skipped, study.name)
-            if pending:
-                runner = _make_executor(executor, processes, scheduler, workers, len(pending))
-                report.executor = runner.description
-                todo = chunk_cases(pending, runner.workers, chunk)
-                last_table = time.monotonic()
-                retries = 0
-                while todo:
-                    lost: list[list[Case]] = []
-                    for chunk_, outcome in runner.results(todo):
-                        if isinstance(outcome, BaseException):
-                            lost.append(chunk_)
-                            continue
-                        for result in outcome:
-                            store.write_case(result)
-                            report.computed.append(result.case_id)
-                            if any(r.get("status") != STATUS_OK for r in result.rows):
-                                report.failed.append(result.case_id)
-                            bar.advance(len(report.failed))
-                            if on_case is not None:
-                                on_case(result)
-                        if write_outputs and time.monotonic() - last_table > TABLE_REFRESH_S:
-                            store.write_tables(ids, csv=False)
-                            last_table = time.monotonic()
-                    # Dask reschedules a dead worker's task itself; a local pool whose process
-                    # died is broken and every task still in it failed: run those cases again
-                    # in a fresh pool, one per task so a case that kills its worker takes no
-                    # other case down a second time.
-                    if not lost or executor != "local" or retries >= LOCAL_POOL_RETRIES:
-                        report.lost += sum(len(c) for c in lost)
-                        break
-                    retries += 1
-                    report.retries = retries
-                    runner.close(cancel=False)
-                    todo = [[c] for ch in lost for c in ch]
-                    runner = _make_executor(executor, processes, scheduler, workers, len(todo))
-        except KeyboardInterrupt:
-            report.interrupted = True
-            cancel = True
-        finally:
-            if bar is not None:
-                bar.stop()
-            if runner is not None:
-                runner.close(cancel)
-    if write_outputs:
-        try:
-            with _interrupts_as_keyboard():
-                report.table = store.write_tables(ids, csv=study.csv)
-                if study.plots:
-                    from .plots import write_plots
+    try:
+        bar = _Progress(run.progress, report.total, report.skipped, run.name)
+        if not pending:
+            return
+        runner = _make_executor(run.executor, run.processes, run.scheduler, run.workers, len(pending))
+        report.executor = runner.description
+        todo = chunk_cases(pending, runner.workers, run.chunk)
+        while todo:
+            lost = _drain(runner, todo, store, report, bar, run)
+            # Dask reschedules a dead worker's task itself; a local pool whose process
+            # died is broken and every task still in it failed: run those cases again
+            # in a fresh pool, one per task so a case that kills its worker takes no
+            # other case down a second time.
+            if not lost or run.executor != "local" or report.retries >= LOCAL_POOL_RETRIES:
+                report.lost += sum(len(c) for c in lost)
+                break
+            report.retries += 1
+            runner.close(cancel=False)
+            todo = [[c] for ch in lost for c in ch]
+            runner = _make_executor(run.executor, run.processes, run.scheduler, run.workers, len(todo))
+    except KeyboardInterrupt:
+        report.interrupted = True
+        cancel = True
+    finally:
+        if bar is not None:
+            bar.stop()
+        if runner is not None:
+            runner.close(cancel)
 
-                    write_plots(report.table, study, store.plots_dir)
-                from .recording import record_study
 
-                record_study(report.table, study, store.root, recording)
-        except KeyboardInterrupt:
-            # Every finished case is stored; the tables (atomic) may be the previous ones,
-            # and the next run writes them again.
-            report.interrupted = True
-    report.wall_s = time.perf_counter() - start
-    return report
+def _drain(runner, todo, store: StudyStore, report: StudyReport, bar: _Progress, run: _Run) -> list[list[Case]]:
+    """Store every result of ``todo`` as it arrives; returns the chunks lost to worker failures."""
+    lost: list[list[Case]] = []
+    last_table = time.monotonic()
+    for chunk_, outcome in runner.results(todo):
+        if isinstance(outcome, BaseException):
+            lost.append(chunk_)
+            continue
+        for result in outcome:
+            store.write_case(result)
+            report.computed.append(result.case_id)
+            if not _case_ok(result.rows):
+                report.failed.append(result.case_id)
+            bar.advance(len(report.failed))
+            if run.on_case is not None:
+                run.on_case(result)
+        if run.table_ids is not None and time.monotonic() - last_table > TABLE_REFRESH_S:
+            store.write_tables(run.table_ids, csv=False)
+            last_table = time.monotonic()
+    return lost
+
+
+def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: StudyReport, recording) -> None:
+    """results.parquet/csv, the plots and the recording of the stored cases."""
+    try:
+        with _interrupts_as_keyboard():
+            report.table = store.write_tables(ids, csv=study.csv)
+            if study.plots:
+                write_plots(report.table, study, store)
+            record_study(report.table, study, store.root, recording)
+    except KeyboardInterrupt:
+        # Every finished case is stored; the tables (atomic) may be the previous ones,
+        # and the next run writes them again.
+        report.interrupted = True
 
 
 def default_chunk(n_cases: int, workers: int) -> int:

@@ -1,33 +1,67 @@
-"""PNG plots of a study's patch summaries against its swept parameter (matplotlib, Agg).
+"""Report plots of a study against its swept parameter (matplotlib, no pyplot, PNG).
 
-One figure per quantity (``plots/<quantity>.png``) and an overview of all of them
-(``plots/overview.png``). The x axis is the first swept numeric parameter (shift, load,
-rx, ry); every other combination of swept values (method, load, profiles, ...) and every
-contact patch is its own line. Files are written atomically like everything in a study folder.
+Written into ``plots/`` of the study folder (atomically, like everything there):
+
+* ``axes_pmax[_<group>].png``: the paper's Figs. 18–21 — full axis lengths 2a (rolling
+  direction x), 2b (lateral y) and p_max against the swept parameter, one figure per
+  combination of the other swept values (for the paper's study: one per load);
+* ``area_force.png``: contact area and normal force of the main patch, every group;
+* ``patches_<method>[_<group>].png``: the paper's Figs. 8–13 — the pressure map of one
+  method at every swept value on one page, one colour scale [MPa] for the page (it covers
+  the highest pressure shown), x to the right, y up, equal aspect;
+* ``diagnostics.png``: solver iterations and wall time (not engineering results).
+
+Each method has one colour and marker in every figure (:data:`METHOD_STYLE`); groups (e.g.
+loads) differ by line style. Every panel has its legend. A case that failed (status not
+ok) leaves a gap in its line. The plotted patch of a case is its main patch (the one with
+the largest normal force, :func:`tcontact.sweep.comparison.main_patch_rows`). Pressure
+maps use the colour map of :mod:`tcontact.viz.report` (:data:`PRESSURE_COLORMAP`).
 """
 
 from __future__ import annotations
 
 import io
+import math
 from pathlib import Path
 
-from .store import atomic_write_bytes
+import numpy as np
+from matplotlib.figure import Figure
 
-#: (column, axis label) of the plotted summaries.
-QUANTITIES = (
-    ("p_max_MPa", "p_max [MPa]"),
-    ("area_mm2", "area [mm²]"),
-    ("semi_axis_x_mm", "semi-axis a_x [mm]"),
-    ("semi_axis_y_mm", "semi-axis a_y [mm]"),
-    ("centroid_y_mm", "centroid y0 [mm]"),
-    ("iterations", "iterations"),
-    ("case_wall_s", "case wall time [s]"),
-)
-X_AXES = (("shift_mm", "lateral shift [mm]"), ("load_N", "load [N]"), ("rx_mm", "rx [mm]"), ("ry_mm", "ry [mm]"))
-GROUP_KEYS = ("method", "load_N", "wheel", "rail", "rx_mm", "ry_mm", "shift_mm")
+from ..viz.entities import PRESSURE_COLORMAP
+from .comparison import main_patch_rows
+from .store import StudyStore, atomic_write_bytes
+
+#: Fixed colour and marker of each method in every study figure.
+METHOD_STYLE = {
+    "hertz": ("tab:blue", "o"),
+    "hertz-table": ("tab:cyan", "D"),
+    "strip": ("tab:red", "s"),
+    "kp": ("tab:green", "^"),
+    "kpec": ("tab:purple", "v"),
+    "grid": ("black", "x"),
+}
+#: Colour and marker of a method not listed above.
+OTHER_STYLE = ("tab:gray", "*")
+#: Line styles of the groups (other swept values) in one panel.
+GROUP_LINESTYLES = ("-", "--", ":", "-.")
+#: Swept numeric parameters that can be the x axis, in order of preference: (column, label).
+X_AXES = (("shift_mm", "lateral shift of the wheel [mm]"), ("load_N", "load Q [N]"),
+          ("rx_mm", "rx [mm]"), ("ry_mm", "ry [mm]"))
+#: Panels of the Figs. 18–21 figure: (column, axis label).
+AXES_PMAX = (("axis_x_mm", "2a, along x (rolling) [mm]"), ("axis_y_mm", "2b, along y (lateral) [mm]"),
+             ("p_max_MPa", "p_max [MPa]"))
+AREA_FORCE = (("area_mm2", "contact area [mm²]"), ("normal_force_N", "normal force [N]"))
+DIAGNOSTICS = (("iterations", "solver iterations"), ("solver_wall_s", "solver wall time [s]"))
+DPI = 110
 
 
-def _label(key: str, value) -> str:
+def method_style(method: str) -> tuple[str, str]:
+    """(colour, marker) of ``method``."""
+    return METHOD_STYLE.get(method, OTHER_STYLE)
+
+
+def group_label(key: str, value) -> str:
+    """Readable text of one swept value: 60 kN, rx 300 mm, S1002."""
     if key == "load_N":
         return f"{value / 1e3:g} kN"
     if key.endswith("_mm"):
@@ -35,73 +69,166 @@ def _label(key: str, value) -> str:
     return str(value)
 
 
-def series(table, study) -> tuple[str, str, dict]:
-    """(x column, x label, {line label: rows sorted by x}) for the plots; empty if nothing is swept."""
-    swept = study.swept()
-    x_key = next(((k, lab) for k, lab in X_AXES if k in swept), None)
-    if x_key is None:
-        return "", "", {}
-    x_col, x_label = x_key
-    others = [k for k in GROUP_KEYS if k in swept and k != x_col]
-    rows = [r for r in table.to_pylist() if r["status"] in ("ok", "not_converged") and r[x_col] is not None]
-    lines: dict[str, list] = {}
-    for r in rows:
-        parts = [_label(k, r[k]) for k in others] or [r["method"]]
-        if r["patches"] and r["patches"] > 1 or r["patch"]:
-            parts.append(f"patch {r['patch']}")
-        lines.setdefault(", ".join(parts), []).append(r)
-    for rs in lines.values():
-        rs.sort(key=lambda r: r[x_col])
-    return x_col, x_label, lines
+def _file_label(text: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "-." else "_" for ch in text.replace(" ", ""))
 
 
-def write_plots(table, study, plots_dir: str | Path) -> list[Path]:
-    """Write the plots of ``table`` (pyarrow Table of study rows); returns the files written."""
-    import matplotlib
+class StudyPlotData:
+    """The main-patch rows of a study arranged for plotting.
 
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    Attributes:
+        x_col, x_label: the swept parameter on the x axis ("" if nothing numeric is swept).
+        group_keys: the other swept parameters (not the method); each combination is a group.
+        rows: main-patch rows (every status) that have an x value.
+    """
 
-    x_col, x_label, lines = series(table, study)
-    if not lines:
-        return []
-    out_dir = Path(plots_dir)
-    written = []
+    def __init__(self, table, study):
+        swept = study.swept()
+        self.x_col, self.x_label = next(((k, lab) for k, lab in X_AXES if k in swept), ("", ""))
+        self.group_keys = [k for k in swept if k not in (self.x_col, "method")]
+        self.rows = [r for r in main_patch_rows(table.to_pylist()) if self.x_col and r.get(self.x_col) is not None]
+        self.methods = [m for m in dict.fromkeys(r["method"] for r in self.rows)]
+        self.groups = list(dict.fromkeys(self.group(r) for r in self.rows))
+        self.title = study.name + ("" if "load_N" in swept or len(study.loads) != 1
+                                   else f", Q = {group_label('load_N', study.loads[0])}")
 
-    def draw(ax, col, label):
-        for name, rs in lines.items():
-            pts = [(r[x_col], r[col]) for r in rs if r[col] is not None]
-            if pts:
-                xs, ys = zip(*pts)
-                ax.plot(xs, ys, marker=".", label=name)
-        ax.set_xlabel(x_label)
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
+    def group(self, row: dict) -> tuple:
+        return tuple(row.get(k) for k in self.group_keys)
 
-    for col, label in QUANTITIES:
-        fig, ax = plt.subplots(figsize=(7, 4.2))
-        draw(ax, col, label)
-        ax.set_title(f"{study.name}: {label}")
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7)
-        else:  # e.g. iterations of closed-form methods only
-            ax.text(0.5, 0.5, "no values", transform=ax.transAxes, ha="center")
-        written.append(_save(fig, out_dir / f"{col}.png"))
-        plt.close(fig)
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8))
-    for ax, (col, label) in zip(axes.flat, QUANTITIES[:6]):
-        draw(ax, col, label)
-    if axes.flat[0].get_legend_handles_labels()[0]:
-        axes.flat[0].legend(fontsize=7)
-    fig.suptitle(study.name)
-    fig.tight_layout()
-    written.append(_save(fig, out_dir / "overview.png"))
-    plt.close(fig)
-    return written
+    def group_text(self, group: tuple) -> str:
+        return ", ".join(group_label(k, v) for k, v in zip(self.group_keys, group))
+
+    def line(self, method: str, group: tuple, col: str) -> tuple[np.ndarray, np.ndarray]:
+        """x and y of one line, sorted by x; NaN where the case failed (a gap)."""
+        pts = sorted(
+            (r[self.x_col], r.get(col) if r.get("status") == "ok" and r.get(col) is not None else math.nan)
+            for r in self.rows
+            if r["method"] == method and self.group(r) == group
+        )
+        xs, ys = zip(*pts) if pts else ((), ())
+        return np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
 
 
-def _save(fig, path: Path) -> Path:
+def _draw(ax, data: StudyPlotData, col: str, ylabel: str, groups, methods=None) -> None:
+    """One panel: every method (colour, marker) and group (line style) of ``col``; legend."""
+    for g_index, group in enumerate(groups):
+        for method in methods or data.methods:
+            xs, ys = data.line(method, group, col)
+            if not np.isfinite(ys).any():
+                continue
+            color, marker = method_style(method)
+            label = method if len(groups) == 1 else f"{method}, {data.group_text(group)}"
+            ax.plot(xs, ys, color=color, marker=marker, ms=4, lw=1.2,
+                    ls=GROUP_LINESTYLES[g_index % len(GROUP_LINESTYLES)], label=label)
+    ax.set_xlabel(data.x_label)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no values", transform=ax.transAxes, ha="center")
+
+
+def axes_pmax_figure(data: StudyPlotData, group: tuple) -> Figure:
+    """2a, 2b and p_max against the x parameter for one group (the paper's Figs. 18–21)."""
+    title = data.title
+    fig = Figure(figsize=(15, 4.4), layout="constrained")
+    for ax, (col, label) in zip(fig.subplots(1, 3), AXES_PMAX):
+        _draw(ax, data, col, label, [group])
+    fig.suptitle(title + (f", {data.group_text(group)}" if data.group_keys else ""))
+    return fig
+
+
+def panels_figure(data: StudyPlotData, panels, title: str = "") -> Figure:
+    """One panel per (column, label) of ``panels``, every method and group in each."""
+    fig = Figure(figsize=(6.5 * len(panels), 4.4), layout="constrained")
+    for ax, (col, label) in zip(np.atleast_1d(fig.subplots(1, len(panels))), panels):
+        _draw(ax, data, col, label, data.groups)
+    fig.suptitle(data.title + title)
+    return fig
+
+
+def _patch_field(fields: dict, patch: int):
+    """(x [mm], y [mm], pressure [MPa]) of one stored patch with y ascending, or None."""
+    key = f"p{patch}_pressure_MPa"
+    if key not in fields:
+        return None
+    x, y, p = (np.asarray(fields[f"p{patch}_{k}"]) for k in ("x_mm", "y_mm", "pressure_MPa"))
+    if y.size > 1 and y[1] < y[0]:
+        y, p = y[::-1], p[::-1]
+    if x.size > 1 and x[1] < x[0]:
+        x, p = x[::-1], p[:, ::-1]
+    return x, y, p
+
+
+def gallery_figure(data: StudyPlotData, store: StudyStore, method: str, group: tuple) -> Figure | None:
+    """Pressure maps of ``method`` at every x value of ``group`` on one page, one colour scale.
+
+    None when no case of it has a stored field. The colour range is 0 … the highest
+    pressure of the maps shown [MPa]; x (rolling direction) to the right, y (lateral) up.
+    """
+    rows = sorted((r for r in data.rows if r["method"] == method and data.group(r) == group),
+                  key=lambda r: r[data.x_col])
+    maps = [(r, _patch_field(store.read_fields(r["case_id"]), r.get("patch") or 0)) for r in rows]
+    maps = [(r, f) for r, f in maps if f is not None and r.get("status") == "ok"]
+    if not maps:
+        return None
+    vmax = max(float(f[2].max()) for _, f in maps)
+    ncols = min(len(maps), 7)
+    nrows = math.ceil(len(maps) / ncols)
+    fig = Figure(figsize=(2.3 * ncols + 1.2, 2.4 * nrows + 0.8), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, sharex=True, sharey=True, squeeze=False)).ravel()
+    image = None
+    for ax, (row, (x, y, p)) in zip(axes, maps):
+        dx = x[1] - x[0] if x.size > 1 else 0.0
+        dy = y[1] - y[0] if y.size > 1 else 0.0
+        shown = np.ma.masked_where(p <= 0.0, p)
+        image = ax.imshow(shown, origin="lower", cmap=PRESSURE_COLORMAP, vmin=0.0, vmax=vmax,
+                          extent=(x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2),
+                          interpolation="nearest")
+        ax.set_title(f"{group_label(data.x_col, row[data.x_col])}\np_max {row['p_max_MPa']:.0f} MPa", fontsize=8)
+        ax.set_aspect("equal")
+        ax.tick_params(labelsize=7)
+    for ax in axes[len(maps):]:
+        ax.set_visible(False)
+    for ax in axes.reshape(nrows, ncols)[-1]:
+        ax.set_xlabel("x [mm]", fontsize=8)
+    for ax in axes.reshape(nrows, ncols)[:, 0]:
+        ax.set_ylabel("y [mm]", fontsize=8)
+    fig.colorbar(image, ax=list(axes[: len(maps)]), shrink=0.8, label="pressure [MPa]")
+    fig.suptitle(f"{data.title}: {method} pressure" + (f", {data.group_text(group)}" if data.group_keys else ""))
+    return fig
+
+
+def study_figures(table, study, store: StudyStore) -> dict[str, Figure]:
+    """Every report figure of a study: file name -> matplotlib Figure (nothing saved)."""
+    data = StudyPlotData(table, study)
+    if not data.rows:
+        return {}
+    figures: dict[str, Figure] = {}
+    for group in data.groups:
+        suffix = "_" + _file_label(data.group_text(group)) if data.group_keys else ""
+        figures[f"axes_pmax{suffix}.png"] = axes_pmax_figure(data, group)
+        for method in data.methods:
+            fig = gallery_figure(data, store, method, group)
+            if fig is not None:
+                figures[f"patches_{_file_label(method)}{suffix}.png"] = fig
+    figures["area_force.png"] = panels_figure(data, AREA_FORCE)
+    figures["diagnostics.png"] = panels_figure(data, DIAGNOSTICS, ": solver diagnostics")
+    return figures
+
+
+def png_bytes(fig: Figure) -> bytes:
     sink = io.BytesIO()
-    fig.savefig(sink, format="png", dpi=110)
-    atomic_write_bytes(path, sink.getvalue())
-    return path
+    fig.savefig(sink, format="png", dpi=DPI)
+    return sink.getvalue()
+
+
+def write_plots(table, study, store: StudyStore) -> list[Path]:
+    """Write :func:`study_figures` into ``store.plots_dir``; returns the files written."""
+    written = []
+    for name, fig in study_figures(table, study, store).items():
+        path = store.plots_dir / name
+        atomic_write_bytes(path, png_bytes(fig))
+        written.append(path)
+    return written

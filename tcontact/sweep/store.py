@@ -146,6 +146,23 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
         raise
 
 
+def write_rows_csv(rows: list[dict], path: str | os.PathLike) -> Path:
+    """Write dict rows as CSV (atomically): every key of every row a column, in first-seen
+    order (the unit is in each key); lists joined by ';', None as an empty cell."""
+    import csv
+
+    keys: list[str] = []
+    for row in rows:
+        keys += [k for k in row if k not in keys]
+    sink = io.StringIO(newline="")
+    writer = csv.DictWriter(sink, fieldnames=keys)
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ";".join(map(str, v)) if isinstance(v, (list, tuple)) else v for k, v in row.items()})
+    atomic_write_bytes(Path(path), sink.getvalue().encode())
+    return Path(path)
+
+
 def parquet_bytes(table) -> bytes:
     import pyarrow.parquet as pq
 

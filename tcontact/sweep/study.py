@@ -5,9 +5,10 @@ wheel, rail), with one installation, material and grid setting. It comes from a 
 (read with :mod:`tomllib`) or from the command line; both go through
 :func:`study_from_mapping`, which rejects unknown keys and bad values before anything runs.
 
-Values are in railway units with optional suffixes (bare numbers: mm, N, MPa); a range is
-``start:stop:step`` with ``stop`` included when it lies on the step, lists are comma
-separated: ``"-10:10:0.5"``, ``"60kN,100kN"``, ``["hertz", "grid"]``.
+Values are in railway units with optional suffixes (bare numbers: mm, N, MPa), read by
+:func:`tcontact.units.parse_values`: a range is ``start:stop:step`` in exact decimal steps
+with ``stop`` included when it lies on the step, lists are comma separated or TOML lists:
+``"-10:10:0.5"``, ``"60kN,100kN"``, ``["hertz", "grid"]``.
 
 TOML layout (every key optional except the swept load and either rx/ry or shift)::
 
@@ -28,6 +29,8 @@ TOML layout (every key optional except the swept load and either rx/ry or shift)
     cells = 128
     tolerance = 1e-8
     max_iterations = 2000
+    [strip]                     # the strip, kp and kpec methods
+    strips = 61
     [output]
     csv = true
     plots = true
@@ -44,7 +47,7 @@ from pathlib import Path
 
 from ..errors import InvalidInputError
 from ..materials import Material
-from ..units import parse_force, parse_length, parse_ratio, parse_stress
+from ..units import parse_angle, parse_length, parse_ratio, parse_stress, parse_values
 from .cases import Case, GridSpec
 
 if sys.version_info >= (3, 11):
@@ -53,19 +56,11 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 SWEEP_KEYS = ("method", "load", "shift", "rx", "ry", "wheel", "rail")
-SECTIONS = ("name", "sweep", "installation", "material", "grid", "output")
+SECTIONS = ("name", "sweep", "installation", "material", "grid", "strip", "output")
+STRIP_KEYS = ("strips",)
 MATERIAL_KEYS = ("young", "poisson")
 GRID_KEYS = ("cells", "cell", "tolerance", "max_iterations", "margin")
 OUTPUT_KEYS = ("csv", "plots")
-
-def _parse_angle(text) -> float:
-    """An angle in rad from a number (rad) or a string with "rad"/"deg"/"mrad"."""
-    t = str(text).strip().lower()
-    for suffix, factor in (("mrad", 1e-3), ("rad", 1.0), ("deg", math.pi / 180)):
-        if t.endswith(suffix):
-            return float(t[: -len(suffix)]) * factor
-    return float(t)
-
 
 def _parse_datum(text) -> str:
     if text not in ("gauge", "axis"):
@@ -82,13 +77,9 @@ INSTALLATION_KEYS = {
     "flange_back": (parse_length, "mm"),
     "taping_line_offset": (parse_length, "mm"),
     "wheel_radius": (parse_length, "mm"),
-    "roll": (_parse_angle, "rad"),
+    "roll": (parse_angle, "rad"),
     "datum": (_parse_datum, "gauge or axis"),
 }
-
-#: Most values a range may expand to (a typo such as a step of 0.0001 should not run).
-MAX_RANGE_VALUES = 100_000
-
 
 @dataclass(frozen=True)
 class Study:
@@ -104,6 +95,7 @@ class Study:
         installation: sorted (name, SI value) pairs (fields of tcontact.geometry.Installation).
         material: material of both bodies.
         grid: grid-solver settings.
+        strips: strip count of the strip, kp and kpec methods (None: their defaults).
         csv: also write results.csv.
         plots: write PNG plots.
     """
@@ -119,6 +111,7 @@ class Study:
     installation: tuple[tuple[str, float], ...] = ()
     material: Material = field(default_factory=Material)
     grid: GridSpec = field(default_factory=GridSpec)
+    strips: int | None = None
     csv: bool = False
     plots: bool = True
 
@@ -128,7 +121,8 @@ class Study:
 
     def cases(self) -> list[Case]:
         """All cases, in sweep order (outer loops: profiles, radii, load, method; inner: shift)."""
-        common = {"installation": self.installation, "material": self.material, "grid": self.grid}
+        common = {"installation": self.installation, "material": self.material, "grid": self.grid,
+                  "strips": self.strips}
         out = []
         if self.kind == "quadratic":
             for rx, ry, load, method in itertools.product(self.rx, self.ry, self.loads, self.methods):
@@ -177,56 +171,26 @@ class Study:
                 "max_iterations": self.grid.max_iterations,
                 "margin": self.grid.margin,
             },
+            "strips": self.strips,
         }
 
 
-def parse_values(value, parse, what: str) -> tuple:
-    """Expand a TOML/CLI value into a tuple of parsed values.
-
-    ``value``: a number, a string (comma list of items, each item a value or a
-    ``start:stop:step`` range) or a list of those. ``parse``: text or number -> SI value.
-    """
+def parse_names(value, parse, what: str) -> tuple:
+    """Names (methods, profiles) from a comma list or a TOML list, each read by ``parse``."""
     items = value if isinstance(value, (list, tuple)) else [value]
     out: list = []
     for item in items:
-        if isinstance(item, bool):
-            raise InvalidInputError(f"{what}: {item!r} is not a value")
-        if isinstance(item, (int, float)):
-            out.append(parse(item))
-            continue
         if not isinstance(item, str):
-            raise InvalidInputError(f"{what}: {item!r} must be a number or a string")
+            raise InvalidInputError(f"{what}: {item!r} must be a name (a string)")
         for part in item.split(","):
-            part = part.strip()
-            if not part:
-                raise InvalidInputError(f"{what}: empty item in {item!r}")
-            if ":" in part:
-                out.extend(_expand_range(part, parse, what))
-            else:
-                out.append(parse(part))
+            if not part.strip():
+                raise InvalidInputError(f"{what}: empty item in {value!r}")
+            out.append(parse(part.strip()))
     if not out:
         raise InvalidInputError(f"{what}: no values given")
     if len(set(out)) != len(out):
         raise InvalidInputError(f"{what}: repeated values in {value!r}")
     return tuple(out)
-
-
-def _expand_range(text: str, parse, what: str) -> list[float]:
-    parts = text.split(":")
-    if len(parts) != 3:
-        raise InvalidInputError(f"{what}: range {text!r} must be start:stop:step")
-    start, stop, step = (parse(p.strip()) for p in parts)
-    if not step > 0:
-        raise InvalidInputError(f"{what}: range {text!r} needs a step > 0")
-    if stop < start:
-        raise InvalidInputError(f"{what}: range {text!r} needs stop >= start")
-    count = math.floor((stop - start) / step + 1e-9) + 1
-    if count > MAX_RANGE_VALUES:
-        raise InvalidInputError(f"{what}: range {text!r} gives {count} values, more than {MAX_RANGE_VALUES}")
-    # Multiply instead of accumulating, and round off the float noise of the product
-    # (relative to the step), so -10:10:0.5 gives exactly 0.0 and 10.0.
-    digits = max(0, 12 - math.floor(math.log10(step)))
-    return [round(start + i * step, digits) for i in range(count)]
 
 
 def _parse_method(text) -> str:
@@ -293,45 +257,41 @@ def _bool(value, what: str) -> bool:
     return value
 
 
-def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
-    """Build and validate a :class:`Study` from a TOML-shaped mapping (see module doc)."""
-    base = Path(base_dir)
-    _check_keys(data, SECTIONS, "the study")
-    sweep = data.get("sweep", {})
+def _sweep_values(sweep: dict, base: Path) -> dict:
+    """The swept values of ``[sweep]`` as :class:`Study` keyword arguments (SI)."""
     _check_keys(sweep, SWEEP_KEYS, "[sweep]")
-    name = str(data.get("name", "study"))
-
-    methods = parse_values(sweep.get("method", "grid"), _parse_method, "sweep method")
+    out: dict = {"methods": parse_names(sweep.get("method", "grid"), _parse_method, "sweep method")}
     if "load" not in sweep:
         raise InvalidInputError("the study needs a load (e.g. load = [\"60kN\", \"100kN\"])")
-    loads = parse_values(sweep["load"], parse_force, "sweep load [N]")
-    for q in loads:
+    out["loads"] = parse_values(sweep["load"], "force", "sweep load [N]")
+    for q in out["loads"]:
         if not q > 0:
             raise InvalidInputError(f"sweep load = {q:g} N must be > 0")
-
     quadratic = "rx" in sweep or "ry" in sweep
     wheel_rail = any(k in sweep for k in ("shift", "wheel", "rail"))
     if quadratic and wheel_rail:
         raise InvalidInputError("a study sweeps either a quadratic gap (rx, ry) or wheel/rail (shift, wheel, rail)")
     if not quadratic and not wheel_rail:
         raise InvalidInputError("the study needs rx and ry (quadratic gap) or shift (wheel/rail)")
-    kwargs: dict = {}
     if quadratic:
         if "rx" not in sweep or "ry" not in sweep:
             raise InvalidInputError("a quadratic-gap study needs both rx and ry (mm)")
-        kwargs["rx"] = parse_values(sweep["rx"], parse_length, "sweep rx [mm]")
-        kwargs["ry"] = parse_values(sweep["ry"], parse_length, "sweep ry [mm]")
-        for r in kwargs["rx"] + kwargs["ry"]:
+        out["rx"] = parse_values(sweep["rx"], "length", "sweep rx [mm]")
+        out["ry"] = parse_values(sweep["ry"], "length", "sweep ry [mm]")
+        for r in out["rx"] + out["ry"]:
             if not r > 0:
                 raise InvalidInputError(f"sweep radius = {r * 1e3:g} mm must be > 0")
-    else:
-        if "shift" not in sweep:
-            raise InvalidInputError("a wheel/rail study needs shift (mm), e.g. shift = \"-10:10:0.5\"")
-        kwargs["shifts"] = parse_values(sweep["shift"], parse_length, "sweep shift [mm]")
-        kwargs["wheels"] = parse_values(sweep.get("wheel", "S1002"), _parse_profile(base), "sweep wheel")
-        kwargs["rails"] = parse_values(sweep.get("rail", "UIC60"), _parse_profile(base), "sweep rail")
+        return out
+    if "shift" not in sweep:
+        raise InvalidInputError("a wheel/rail study needs shift (mm), e.g. shift = \"-10:10:0.5\"")
+    out["shifts"] = parse_values(sweep["shift"], "length", "sweep shift [mm]")
+    out["wheels"] = parse_names(sweep.get("wheel", "S1002"), _parse_profile(base), "sweep wheel")
+    out["rails"] = parse_names(sweep.get("rail", "UIC60"), _parse_profile(base), "sweep rail")
+    return out
 
-    inst = data.get("installation", {})
+
+def _installation(inst: dict, quadratic: bool) -> tuple:
+    """Sorted (name, SI value) pairs of ``[installation]``."""
     _check_keys(inst, tuple(INSTALLATION_KEYS), "[installation]")
     installation = []
     for key, value in inst.items():
@@ -342,34 +302,51 @@ def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
             raise InvalidInputError(f"[installation] {key} = {value!r}: expected a value in {unit}") from exc
     if quadratic and installation:
         raise InvalidInputError("[installation] applies to wheel/rail studies, not to a quadratic gap")
+    return tuple(sorted(installation))
 
-    mat = data.get("material", {})
+
+def _material(mat: dict) -> Material:
     _check_keys(mat, MATERIAL_KEYS, "[material]")
-    young = parse_stress(mat.get("young", "2.1e5MPa"))
-    material = Material(young_modulus=young, poisson_ratio=_float(mat.get("poisson", 0.277), "poisson"))
+    young = parse_stress(mat.get("young", "2.1e5MPa"), "[material] young")
+    return Material(young_modulus=young, poisson_ratio=_float(mat.get("poisson", 0.277), "poisson"))
 
-    grid = data.get("grid", {})
+
+def _grid(grid: dict) -> GridSpec:
     _check_keys(grid, GRID_KEYS, "[grid]")
-    spec = GridSpec(
+    return GridSpec(
         cells=None if grid.get("cells") is None else _positive_int(grid["cells"], "[grid] cells"),
-        cell=None if grid.get("cell") is None else parse_length(grid["cell"]),
+        cell=None if grid.get("cell") is None else parse_length(grid["cell"], "[grid] cell"),
         tolerance=_float(grid.get("tolerance", 1e-8), "[grid] tolerance"),
         max_iterations=_positive_int(grid.get("max_iterations", 2000), "[grid] max_iterations"),
         margin=_float(grid.get("margin", 1.25), "[grid] margin"),
     )
 
+
+def _strips(strip: dict) -> int | None:
+    _check_keys(strip, STRIP_KEYS, "[strip]")
+    if strip.get("strips") is None:
+        return None
+    strips = _positive_int(strip["strips"], "[strip] strips")
+    if strips < 3:
+        raise InvalidInputError(f"[strip] strips = {strips} must be >= 3 (the CLI option --strips)")
+    return strips
+
+
+def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
+    """Build and validate a :class:`Study` from a TOML-shaped mapping (see module doc)."""
+    _check_keys(data, SECTIONS, "the study")
+    values = _sweep_values(data.get("sweep", {}), Path(base_dir))
     output = data.get("output", {})
     _check_keys(output, OUTPUT_KEYS, "[output]")
     return Study(
-        name=name,
-        methods=methods,
-        loads=loads,
-        installation=tuple(sorted(installation)),
-        material=material,
-        grid=spec,
+        name=str(data.get("name", "study")),
+        installation=_installation(data.get("installation", {}), "rx" in values),
+        material=_material(data.get("material", {})),
+        grid=_grid(data.get("grid", {})),
+        strips=_strips(data.get("strip", {})),
         csv=_bool(output.get("csv", False), "[output] csv"),
         plots=_bool(output.get("plots", True), "[output] plots"),
-        **kwargs,
+        **values,
     )
 
 

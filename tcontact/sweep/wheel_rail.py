@@ -1,52 +1,60 @@
 """Wheel/rail cases: profiles + installation + contact search -> patches -> method.
 
-Bridges :class:`~tcontact.sweep.cases.Case` to :mod:`tcontact.geometry`
-(:func:`tcontact.geometry.gap.solve_wheel_rail`: contact search, one gap per patch, the
-load shared by one common vertical approach). Profiles are built once per worker process
-and reused by every case that names them.
+Bridges a study case (:class:`~tcontact.sweep.cases.Case`, duck-typed here so this module
+sits below it) to :mod:`tcontact.geometry` (:func:`tcontact.geometry.gap.solve_wheel_rail`:
+contact search, one gap per patch, the load shared by one common vertical approach).
+Profiles are built once per worker process and reused by every case that names them.
 """
 
 from __future__ import annotations
 
 import functools
+import hashlib
 import math
+import os
+
+from ..geometry.gap import solve_wheel_rail
+from ..geometry.installation import Installation
+from ..geometry.readers import load_profile
+from ..materials import combined_modulus
 
 MM = 1e-3
+
+
+def profile_digest(name: str | None) -> str | None:
+    """Content hash of a profile file, so an edited file is not taken for the old one (None: built-in)."""
+    if name is None or not os.path.isfile(name):
+        return None
+    with open(name, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()[:16]
 
 
 @functools.lru_cache(maxsize=32)
 def _profile(spec: str, body: str, digest: str | None):
     """The profile named ``spec`` (built-in name or file); ``digest`` keys edited files apart."""
-    from ..geometry.readers import load_profile
-
     return load_profile(spec, body)
 
 
-def installation_of(case):
+def installation_of(case) -> Installation:
     """The :class:`tcontact.geometry.installation.Installation` of ``case`` (its shift included)."""
-    from ..geometry.installation import Installation
-
     return Installation(**dict(case.installation), shift=case.shift)
 
 
-def solve_case(case) -> list:
-    """[(ContactResult, extra row columns), ...], one per loaded contact patch of ``case``."""
-    from ..geometry.gap import solve_wheel_rail
-    from ..materials import combined_modulus
-    from .cases import _profile_digest
+def solve_wheel_rail_case(case, options: dict) -> list:
+    """[(ContactResult, extra row columns), ...], one per loaded contact patch of ``case``.
 
-    wheel = _profile(case.wheel, "wheel", _profile_digest(case.wheel))
-    rail = _profile(case.rail, "rail", _profile_digest(case.rail))
-    method = case.method
-    kwargs = {"settings": case.grid.settings()} if method == "grid" else {}
+    ``options``: keyword options of the method (grid ``settings``, strip ``strips``).
+    """
+    wheel = _profile(case.wheel, "wheel", profile_digest(case.wheel))
+    rail = _profile(case.rail, "rail", profile_digest(case.rail))
     result = solve_wheel_rail(
         wheel,
         rail,
         installation_of(case),
         load=case.load,
         e_star=combined_modulus(case.material, case.material),
-        method=method,
-        **kwargs,
+        method=case.method,
+        **options,
     )
     totals = {
         "vertical_force_N": result.vertical_force,
