@@ -1,6 +1,10 @@
 """``tcontact demo`` on a tiny study: every artefact of the report is written and consistent."""
 
 import csv
+import re
+
+import pyarrow.parquet as pq
+import pytest
 
 from tcontact.cli import main
 
@@ -18,6 +22,53 @@ def test_demo_writes_report_tables_plots_and_recordings(tmp_path, capsys):
         rows = list(csv.DictReader(fh))
     methods = {r["method"] for r in rows}
     assert {"hertz", "hertz-table", "strip", "kp", "kpec", "grid"} <= methods
-    # Two shifts × three methods, each a row of the study table in the report.
+    # --cell reaches the Tab. 1 grid solutions.
+    cells = [float(v) for r in rows if r["method"] == "grid" for v in r["cell_mm"].split(";")]
+    assert len(cells) == 6 and cells == pytest.approx([0.2] * 6, rel=1e-9)
+    # --shifts and --loads: two shifts × three methods, each a line of the study table.
     assert report.count("| 100 | +0 |") == 1 and report.count("| 100 | +1 |") == 1
+    table = pq.read_table(out / "study" / "results.parquet").to_pylist()
+    assert {(r["shift_mm"], r["load_N"]) for r in table} == {(0.0, 1e5), (1.0, 1e5)}
+    # The report shows exactly the study's report plots: Figs. 18-21 style, area/force,
+    # galleries and diagnostics, and every image it names exists.
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", report)
+    assert [p.split("/")[-1] for p in images[:5]] == [
+        "axes_pmax.png", "area_force.png", "patches_grid.png", "patches_strip.png", "diagnostics.png"]
+    for image in images:
+        assert (out / image).stat().st_size > 10_000, image
     assert "wrote" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "option, value",
+    [("--shifts", "3:1:1"), ("--loads", "100furlong"), ("--cell", "0mm"), ("--cell", "-1mm")],
+)
+def test_demo_checks_every_option_before_computing(tmp_path, capsys, option, value):
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), f"{option}={value}", "--no-progress"]) == 3
+    assert "error" in capsys.readouterr().err
+    assert not out.exists()  # nothing computed, no folder, no recording
+
+
+def test_demo_refuses_a_file_as_its_folder(tmp_path, capsys):
+    path = tmp_path / "file"
+    path.write_text("x")
+    assert main(["demo", "--out", str(path)]) == 3
+    assert "is a file" in capsys.readouterr().err
+
+
+def test_a_failed_study_recording_leaves_no_file(tmp_path, monkeypatch, taichi_cpu):
+    from tcontact.sweep import report as demo_report
+    from tcontact.sweep.paper import paper_study
+
+    study = paper_study(shifts="0", loads=["100kN"], methods=["hertz"], plots=False)
+    result = demo_report.run_study(study, tmp_path / "study", executor="inline", progress=False)
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(demo_report, "record_study", broken)
+    path = tmp_path / "study.rrd"
+    with pytest.raises(RuntimeError, match="disk full"):
+        demo_report.record_study_file(result, study, path)
+    assert not path.exists()

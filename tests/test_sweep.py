@@ -16,10 +16,9 @@ import pytest
 
 from tcontact.errors import InvalidInputError
 from tcontact.normal.hertz import hertz_exact
-from tcontact.sweep import Case, GridSpec, StudyStore, parse_values, run_case, run_study, study_from_mapping
+from tcontact.sweep import Case, GridSpec, StudyStore, run_case, run_study, study_from_mapping
 from tcontact.sweep.store import atomic_write_bytes
 from tcontact.sweep.study import load_study
-from tcontact.units import parse_force, parse_length
 
 #: Columns that legitimately differ between two runs of the same case.
 RUN_DEPENDENT = {"worker", "case_wall_s", "solver_wall_s"}
@@ -46,28 +45,40 @@ def quad_study(**over):
 # --- definitions -----------------------------------------------------------------------------
 
 
-def test_range_includes_stop_and_exact_zero():
-    shifts = parse_values("-10:10:0.5", parse_length, "shift")
-    assert len(shifts) == 41
-    assert shifts[0] == -0.01 and shifts[-1] == 0.01
-    assert 0.0 in shifts and 0.0045 in shifts
-    assert np.allclose(np.diff(shifts), 0.0005, rtol=0, atol=1e-15)
-
-
-def test_lists_mix_units_and_ranges():
-    loads = parse_values(["60kN", "1e5N,120000"], parse_force, "load")
-    assert loads == (60e3, 100e3, 120e3)
-    assert parse_values("1:2:0.5,4", parse_length, "x") == (0.001, 0.0015, 0.002, 0.004)
+def test_study_ranges_are_exact_decimal_steps():
+    """The study reads its ranges with tcontact.units.parse_values: exact decimal steps."""
+    study = study_from_mapping({"sweep": {"load": ["60kN", "1e5N,120000"], "shift": "-1:1:0.1"}})
+    # -1:1:0.1 mm in decimal arithmetic: 21 shifts, -0.4 mm exactly (not -0.3999999999999999).
+    assert len(study.shifts) == 21 and study.shifts[0] == -0.001 and study.shifts[-1] == 0.001
+    assert -0.0004 in study.shifts and 0.0 in study.shifts
+    assert study.loads == (60e3, 100e3, 120e3)
+    study = study_from_mapping({"sweep": {"load": 1e5, "rx": [300, "400:500:100"], "ry": 300}})
+    assert study.rx == (0.3, 0.4, 0.5)
 
 
 @pytest.mark.parametrize(
     "text, fragment",
-    [("1:0:0.5", "stop >= start"), ("0:1:0", "step > 0"), ("0:1", "start:stop:step"),
+    [("1:0:0.5", "STOP >= START"), ("0:1:0", "step > 0"), ("0:1", "START:STOP:STEP"),
      ("1,1", "repeated"), ("5furlong", "unit"), ("0:1e9:1e-9", "more than")],
 )
 def test_bad_values_name_the_rule(text, fragment):
     with pytest.raises(InvalidInputError, match=fragment):
-        parse_values(text, parse_length, "shift")
+        study_from_mapping({"sweep": {"load": "1kN", "shift": text}})
+
+
+def test_strip_count_is_a_case_input_of_the_strip_methods_only():
+    study = study_from_mapping({"sweep": {"load": "1kN", "rx": 300, "ry": 300, "method": "hertz,strip,kp"},
+                                "strip": {"strips": 11}})
+    by = {c.method: c for c in study.cases()}
+    assert by["strip"].strips == 11 and by["kp"].strips == 11
+    plain = {m: Case(method=m, load=1e3, rx=0.3, ry=0.3) for m in ("hertz", "strip")}
+    assert by["hertz"].case_id == plain["hertz"].case_id  # Hertz has no strips
+    assert by["strip"].case_id != plain["strip"].case_id
+    # The count reaches the method: the stored row says 11 strips, the default says 31.
+    assert run_case(by["strip"]).rows[0]["strips"] == 11
+    assert run_case(plain["strip"]).rows[0]["strips"] == 31
+    with pytest.raises(InvalidInputError, match="strips"):
+        study_from_mapping({"sweep": {"load": "1kN", "rx": 300, "ry": 300}, "strip": {"strips": 2}})
 
 
 @pytest.mark.parametrize(
@@ -240,7 +251,9 @@ def test_cli_sweep_writes_tables_fields_and_plots(tmp_path, capsys):
     assert len(csv_lines) == 13 and "p_max_MPa" in csv_lines[0]
     assert len(list((out / "fields").glob("*.npz"))) == 6  # the grid cases
     plots = {p.name for p in (out / "plots").glob("*.png")}
-    assert {"p_max_MPa.png", "area_mm2.png", "overview.png"} <= plots
+    # x axis rx; one Figs. 18-21 figure and one gallery of the grid per load, diagnostics apart.
+    assert {"axes_pmax_60kN.png", "axes_pmax_100kN.png", "patches_grid_60kN.png", "area_force.png",
+            "diagnostics.png"} <= plots
     # Hertz p_max grows with the load as Q^(1/3) for every rx.
     rows = [r for r in table.to_pylist() if r["method"] == "hertz"]
     for rx in (300.0, 400.0, 500.0):
@@ -318,7 +331,7 @@ def test_paper_study_wheel_rail_rows(tmp_path):
     for shift in (-10.0, 0.0, 10.0):
         # The patches' normal forces carry the wheel load vertically (1e-4 split tolerance).
         assert rows[(shift, 0)]["vertical_force_N"] == pytest.approx(1e5, rel=1e-3)
-    assert (tmp_path / "results.csv").is_file() and (tmp_path / "plots" / "p_max_MPa.png").is_file()
+    assert (tmp_path / "results.csv").is_file() and (tmp_path / "plots" / "axes_pmax.png").is_file()
 
 
 def test_grouping_puts_iterative_cases_first_one_per_task():

@@ -121,7 +121,8 @@ def _sweep_rows(args: argparse.Namespace, rec) -> list[dict]:
     )
     out = Path(args.out or "out/compare")
     report = run_study(study, out, progress=sys.stderr.isatty(), recording=rec)
-    print(f"study folder {out}: results.parquet, results.csv, plots/", file=sys.stderr)
+    print(f"{report.total} cases in {out} ({report.skipped} already stored, {len(report.computed)} computed): "
+          "results.parquet, results.csv, plots/", file=sys.stderr)
     return compare_rows(report.table.to_pylist())
 
 

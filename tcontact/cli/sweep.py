@@ -53,6 +53,7 @@ def add_parser(subparsers) -> None:
     s.add_argument("--cell", help="grid cell size, e.g. 0.1mm")
     s.add_argument("--tol", help="grid stopping tolerance (default 1e-8)")
     s.add_argument("--max-iter", help="grid iteration limit (default 2000)")
+    s.add_argument("--strips", help="strips of the strip, kp and kpec methods (default 31, 61, 61)")
     o = p.add_argument_group("output")
     o.add_argument("--csv", action="store_true", default=None, help="also write results.csv")
     o.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
@@ -80,6 +81,8 @@ def overrides_from(args: argparse.Namespace) -> dict:
     out["material"] = {k: v for k, v in material.items() if v is not None}
     grid = {"cells": args.cells, "cell": args.cell, "tolerance": args.tol, "max_iterations": args.max_iter}
     out["grid"] = {k: v for k, v in grid.items() if v is not None}
+    if args.strips is not None:
+        out["strip"] = {"strips": args.strips}
     output = {}
     if args.csv:
         output["csv"] = True

@@ -112,7 +112,8 @@ def main_patch_rows(rows: Iterable[dict]) -> list[dict]:
 def compare_rows(rows: Iterable[dict]) -> list[dict]:
     """Main-patch rows of a study with the error columns against grid and Hertz of the same case.
 
-    A reference counts only where its status is ok; rows are sorted by case, then method order.
+    A reference counts only where its status is ok. Rows are sorted by load, shift, rx, ry
+    (stable: the study's method order within a case).
     """
     main = main_patch_rows(rows)
     groups: dict[tuple, dict[str, dict]] = {}
@@ -123,4 +124,5 @@ def compare_rows(rows: Iterable[dict]) -> list[dict]:
         found = groups[tuple(row.get(k) for k in CASE_KEYS)]
         refs = {name: r for name, r in found.items() if r.get("status") == STATUS_OK}
         out.append(with_errors(row, refs if row.get("status") == STATUS_OK else {}))
-    return out
+    order = ("load_N", "shift_mm", "rx_mm", "ry_mm")
+    return sorted(out, key=lambda r: tuple(-math.inf if r.get(k) is None else r[k] for k in order))

@@ -45,8 +45,8 @@ OTHER_STYLE = ("tab:gray", "*")
 #: Line styles of the groups (other swept values) in one panel.
 GROUP_LINESTYLES = ("-", "--", ":", "-.")
 #: Swept numeric parameters that can be the x axis, in order of preference: (column, label).
-X_AXES = (("shift_mm", "lateral shift of the wheel [mm]"), ("load_N", "load Q [N]"),
-          ("rx_mm", "rx [mm]"), ("ry_mm", "ry [mm]"))
+X_AXES = (("shift_mm", "lateral shift of the wheel [mm]"), ("rx_mm", "relative radius rx [mm]"),
+          ("ry_mm", "relative radius ry [mm]"), ("load_N", "load Q [N]"))
 #: Panels of the Figs. 18–21 figure: (column, axis label).
 AXES_PMAX = (("axis_x_mm", "2a, along x (rolling) [mm]"), ("axis_y_mm", "2b, along y (lateral) [mm]"),
              ("p_max_MPa", "p_max [MPa]"))
