@@ -38,7 +38,7 @@ from scipy.optimize import brentq
 from ..errors import InvalidInputError, NoContactError, require_finite_positive
 from ..gaps import Window
 from ..normal.hertz import hertz_exact
-from ..normal.methods import NormalProblem
+from ..normal.methods import NormalProblem, solve
 from ..results import ContactResult
 from .installation import Installation
 from .profiles import MM, Profile
@@ -517,8 +517,6 @@ def solve_wheel_rail(
         InvalidInputError: a patch runs off the profiles, interpenetration, bad values.
         NotConvergedError: the load split did not converge.
     """
-    from ..normal.methods import solve
-
     installation = installation or Installation()
     load = require_finite_positive("wheel load", load, "N")
     search = contact_search(wheel, rail, installation)
@@ -531,43 +529,46 @@ def solve_wheel_rail(
         grid_options["settings"] = settings
 
     if method in _HERTZ_METHODS:
-        results = []
-        for p, _ in active:
-            force = p.hertz_force(p.normal_approach(approach_h), e_star)
-            problem = NormalProblem(gap=p.gap, e_star=e_star, load=force, curvatures=p.gap.curvatures)
-            res = solve(problem, method)
-            p.gap.check_patch(res)
-            results.append(res)
+        results = _solve_patches(active, approach_h, e_star, method, {}, {})
         return WheelRailResult(method, search, tuple(p for p, _ in active), tuple(results),
                                _vertical_approach(active, results, approach_h), load, load_component)
+    if method == "grid" and len(active) != 1:
+        return _grid_split(search, patches, weights, load, e_star, approach_h, grid_options, tolerance,
+                           max_iterations, load_component)
+    if method != "grid" and len(active) > 1:
+        warnings.warn(
+            f"method {method!r} has no approach control here: the load is split between the "
+            f"{len(active)} patches by their Hertz force laws",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    if method == "grid":
+        results = _solve_patches(active, approach_h, e_star, method, {method: grid_options}, grid_options)
+    else:
+        results = _solve_patches(active, approach_h, e_star, method, {}, options)
+    approach = _vertical_approach(active, results, approach_h)
+    if method == "grid":
+        others = [q for q in patches if q is not active[0][0] and q.normal_approach(approach) > 0.0]
+        if others:
+            # The grid approach reaches another patch that Hertz did not: share the load.
+            return _grid_split(search, patches, weights, load, e_star, approach, grid_options,
+                               tolerance, max_iterations, load_component)
+    return WheelRailResult(method, search, tuple(p for p, _ in active), tuple(results), approach,
+                           load, load_component)
 
-    if method != "grid" or len(active) == 1:
-        if method != "grid" and len(active) > 1:
-            warnings.warn(
-                f"method {method!r} has no approach control here: the load is split between the "
-                f"{len(active)} patches by their Hertz force laws",
-                RuntimeWarning,
-                stacklevel=2,
-            )
-        results = []
-        for p, _ in active:
-            force = p.hertz_force(p.normal_approach(approach_h), e_star)
-            problem = NormalProblem(gap=p.gap, e_star=e_star, load=force, curvatures=p.gap.curvatures,
-                                    options={method: grid_options} if method == "grid" else {})
-            res = solve(problem, method, **(grid_options if method == "grid" else options))
-            p.gap.check_patch(res)
-            results.append(res)
-        approach = _vertical_approach(active, results, approach_h)
-        if method == "grid" and len(active) == 1:
-            others = [q for q in patches if q is not active[0][0] and q.normal_approach(approach) > 0.0]
-            if others:
-                # The grid approach reaches another patch that Hertz did not: share the load.
-                return _grid_split(search, patches, weights, load, e_star, approach, grid_options,
-                                   tolerance, max_iterations, load_component)
-        return WheelRailResult(method, search, tuple(p for p, _ in active), tuple(results), approach,
-                               load, load_component)
-    return _grid_split(search, patches, weights, load, e_star, approach_h, grid_options, tolerance,
-                       max_iterations, load_component)
+
+def _solve_patches(active, approach: float, e_star: float, method: str, problem_options: dict,
+                   options: dict) -> list[ContactResult]:
+    """Each active patch solved load-controlled with its Hertz share of the common ``approach`` [m]."""
+    results = []
+    for p, _ in active:
+        force = p.hertz_force(p.normal_approach(approach), e_star)
+        problem = NormalProblem(gap=p.gap, e_star=e_star, load=force, curvatures=p.gap.curvatures,
+                                options=problem_options)
+        res = solve(problem, method, **options)
+        p.gap.check_patch(res)
+        results.append(res)
+    return results
 
 
 def _vertical_approach(active, results, fallback: float) -> float:
