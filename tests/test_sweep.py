@@ -205,6 +205,31 @@ def test_resume_computes_only_missing_cases_and_failures_do_not_stop(tmp_path):
     assert len(second.failed) == 6
     third = run_study(full, tmp_path, executor="inline", progress=False)
     assert third.computed == [] and third.skipped == len(full.cases())
+    # A resumed study reports the failed cases it holds, not only those it computed.
+    assert third.failed == [] and sorted(third.failed_stored) == sorted(second.failed)
+
+
+def test_cli_resumed_study_exits_5_for_the_failed_cases_it_holds(tmp_path, capsys):
+    from tcontact.cli import main
+
+    args = ["sweep", "--rx", "300", "--ry", "300", "--load", "100kN", "--method", "hertz,grid", "--cells", "32",
+            "--max-iter", "3", "--out", str(tmp_path), "--inline", "--quiet", "--no-plots"]
+    assert main(args) == 5
+    assert "1 stored cases failed (1 of them computed by this run)" in capsys.readouterr().err
+    assert main(args) == 5
+    assert "1 stored cases failed (0 of them computed by this run)" in capsys.readouterr().err
+
+
+def test_python_floor_and_toml_reader_agree():
+    """study files are read with tomllib (Python >= 3.11) or tomli: pyproject says which."""
+    from tcontact.sweep.study import tomllib  # tomllib or tomli, as the package reads study files
+
+    project = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]
+    floor = project["requires-python"]
+    if floor.startswith(">=3.1") and int(floor[len(">=3."):]) >= 11:
+        return
+    assert any(d.replace(" ", "").startswith("tomli") and "python_version<'3.11'" in d.replace(" ", "")
+               for d in project["dependencies"]), project["dependencies"]
 
 
 def test_local_pool_gives_the_numbers_of_this_process(tmp_path):
