@@ -157,6 +157,27 @@ RESULT_COLUMNS: tuple[tuple[str, str, str], ...] = (
 )
 
 
+#: Every key of :func:`result_record` and its value type: "str", "float", "int", "bool", or
+#: "float pair"/"int pair" for an (x, y) list. Study tables (Parquet schema) derive from it.
+RECORD_FIELDS: tuple[tuple[str, str], ...] = (
+    ("method", "str"),
+    ("normal_force_N", "float"),
+    ("approach_mm", "float"),
+    ("p_max_MPa", "float"),
+    ("area_mm2", "float"),
+    ("semi_axis_x_mm", "float"),
+    ("semi_axis_y_mm", "float"),
+    ("centroid_mm", "float pair"),
+    ("iterations", "int"),
+    ("residual", "float"),
+    ("converged", "bool"),
+    ("cells", "int pair"),
+    ("cell_mm", "float pair"),
+    ("strips", "int"),
+    ("wall_s", "float"),
+)
+
+
 def result_record(result: ContactResult) -> dict:
     """One JSON-ready row in railway units (mm, N, MPa, s); None where a key does not apply."""
     s = result.summary

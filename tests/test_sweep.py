@@ -151,6 +151,25 @@ def test_run_case_grid_matches_hertz_and_stores_the_field(e_star):
     assert p.sum() * dx * dy == pytest.approx(1e5, rel=1e-9)
 
 
+def test_study_columns_are_the_result_record_keys():
+    """Every key of result_record is a study column (pairs split into x and y), nothing else."""
+    from tcontact.results import RECORD_FIELDS, result_record
+    from tcontact.sweep.cases import solve_case
+    from tcontact.sweep.columns import RESULT_ROW_COLUMNS
+
+    res = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))
+    record = result_record(solve_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))[0][0])
+    assert list(record) == [k for k, _ in RECORD_FIELDS]
+    (row,) = res.rows
+    names = [n for n, _ in RESULT_ROW_COLUMNS]
+    assert {"centroid_x_mm", "centroid_y_mm", "cells_x", "cells_y", "solver_wall_s"} <= set(names)
+    assert set(names) <= set(row)
+    assert (row["cells_x"], row["cells_y"]) == tuple(record["cells"])
+    from tcontact.sweep.store import rows_table
+
+    assert set(rows_table([row]).column_names) >= set(names)
+
+
 def test_a_failing_case_is_recorded_not_raised():
     unconverged = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=40, max_iterations=2)))
     (row,) = unconverged.rows

@@ -35,7 +35,8 @@ from ..gaps import QuadraticGap
 from ..materials import STEEL, Material, combined_modulus
 from ..normal.grid import GridSettings
 from ..normal.methods import NormalProblem, solve
-from ..results import ContactResult, result_record
+from ..results import ContactResult
+from .columns import result_columns
 from .wheel_rail import profile_digest, solve_wheel_rail_case
 
 #: Bump when the meaning of a case's inputs or of a row changes: old stored cases are then
@@ -212,25 +213,6 @@ def input_columns(case: Case) -> dict:
         "tolerance": case.grid.tolerance,
         "max_iterations": case.grid.max_iterations,
     }
-
-
-def result_columns(result: ContactResult) -> dict:
-    """The row columns of one patch's result (railway units; non-finite floats as None)."""
-    rec = result_record(result)
-    cx, cy = rec.pop("centroid_mm")
-    cells = rec.pop("cells") or [None, None]
-    cell = rec.pop("cell_mm") or [None, None]
-    rec.pop("method")
-    rec.update(
-        centroid_x_mm=cx,
-        centroid_y_mm=cy,
-        cells_x=cells[0],
-        cells_y=cells[1],
-        cell_x_mm=cell[0],
-        cell_y_mm=cell[1],
-        solver_wall_s=rec.pop("wall_s"),
-    )
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in rec.items()}
 
 
 def _field_arrays(result: ContactResult, patch: int) -> dict:

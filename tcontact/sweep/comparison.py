@@ -15,6 +15,8 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
+from ..results import RESULT_COLUMNS
+
 #: Quantities compared: (row key, name in the error key).
 COMPARED = (("p_max_MPa", "p_max"), ("area_mm2", "area"), ("axis_x_mm", "axis_x"), ("axis_y_mm", "axis_y"))
 #: Reference methods of the error columns.
@@ -22,6 +24,8 @@ REFERENCES = ("grid", "hertz")
 #: Row columns that tell one case of a study from another apart from its method.
 CASE_KEYS = ("kind", "load_N", "shift_mm", "rx_mm", "ry_mm", "wheel", "rail")
 STATUS_OK = "ok"
+#: Headers (with unit) of the result keys, as every result table prints them.
+HEADERS = {key: header for key, header, _ in RESULT_COLUMNS}
 
 
 #: Text-table columns (key, header with unit, format) of Tab. 1 rows (:func:`tcontact.sweep.paper.table_1`).
@@ -30,13 +34,13 @@ TABLE_1_COLUMNS = [
     ("method", "method", ""),
     ("axis_x_mm", "2a_x [mm]", ".3f"),
     ("axis_y_mm", "2a_y [mm]", ".3f"),
-    ("area_mm2", "area [mm²]", ".2f"),
-    ("p_max_MPa", "p_max [MPa]", ".1f"),
+    ("area_mm2", HEADERS["area_mm2"], ".2f"),
+    ("p_max_MPa", HEADERS["p_max_MPa"], ".1f"),
     ("err_grid_p_max_pct", "Δp/grid [%]", "+.2f"),
     ("err_grid_area_pct", "ΔA/grid [%]", "+.2f"),
     ("err_hertz_p_max_pct", "Δp/Hertz [%]", "+.2f"),
     ("err_hertz_area_pct", "ΔA/Hertz [%]", "+.2f"),
-    ("wall_s", "wall [s]", ".3f"),
+    ("wall_s", HEADERS["wall_s"], ".3f"),
 ]
 
 #: Text-table columns of :func:`compare_rows` of a wheel/rail study.
@@ -47,9 +51,9 @@ SWEEP_COLUMNS = [
     ("patches", "patches", "d"),
     ("axis_x_mm", "2a_x [mm]", ".2f"),
     ("axis_y_mm", "2a_y [mm]", ".2f"),
-    ("p_max_MPa", "p_max [MPa]", ".0f"),
+    ("p_max_MPa", HEADERS["p_max_MPa"], ".0f"),
     ("err_grid_p_max_pct", "Δp/grid [%]", "+.1f"),
-    ("solver_wall_s", "wall [s]", ".2f"),
+    ("solver_wall_s", HEADERS["wall_s"], ".2f"),
     ("status", "status", ""),
 ]
 

@@ -5,7 +5,7 @@ Layout of a study folder ``DIR``::
     DIR/study.json              the resolved study definition (railway units)
     DIR/cases/<case_id>.json    the rows of one finished case (the commit marker)
     DIR/fields/<case_id>.npz    its pressure fields (mm, MPa; arrays [iy, ix])
-    DIR/results.parquet         all rows of the study's finished cases, one per case, method and patch
+    DIR/results.parquet         all rows (columns: :mod:`tcontact.sweep.columns`) of the study's finished cases, one per case, method and patch
     DIR/results.csv             the same table as CSV (on request)
     DIR/plots/*.png             summaries against the swept parameter
 
@@ -29,60 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from .cases import CaseResult
-
-#: Row columns and their Arrow types; rows may miss any of them (stored as null).
-COLUMNS: tuple[tuple[str, str], ...] = (
-    ("case_id", "string"),
-    ("kind", "string"),
-    ("method", "string"),
-    ("patch", "int64"),
-    ("patches", "int64"),
-    ("status", "string"),
-    ("error", "string"),
-    ("load_N", "float64"),
-    ("shift_mm", "float64"),
-    ("rx_mm", "float64"),
-    ("ry_mm", "float64"),
-    ("wheel", "string"),
-    ("rail", "string"),
-    ("installation", "string"),
-    ("young_MPa", "float64"),
-    ("poisson", "float64"),
-    ("grid_cells", "int64"),
-    ("grid_cell_mm", "float64"),
-    ("tolerance", "float64"),
-    ("max_iterations", "int64"),
-    ("normal_force_N", "float64"),
-    ("approach_mm", "float64"),
-    ("p_max_MPa", "float64"),
-    ("area_mm2", "float64"),
-    ("semi_axis_x_mm", "float64"),
-    ("semi_axis_y_mm", "float64"),
-    ("centroid_x_mm", "float64"),
-    ("centroid_y_mm", "float64"),
-    ("contact_y_rail_mm", "float64"),
-    ("contact_y_wheel_mm", "float64"),
-    ("contact_angle_deg", "float64"),
-    ("rolling_radius_mm", "float64"),
-    ("rx_patch_mm", "float64"),
-    ("ry_patch_mm", "float64"),
-    ("vertical_force_N", "float64"),
-    ("lateral_force_N", "float64"),
-    ("approach_vertical_mm", "float64"),
-    ("iterations", "int64"),
-    ("residual", "float64"),
-    ("converged", "bool_"),
-    ("cells_x", "int64"),
-    ("cells_y", "int64"),
-    ("cell_x_mm", "float64"),
-    ("cell_y_mm", "float64"),
-    ("strips", "int64"),
-    ("solver_wall_s", "float64"),
-    ("case_wall_s", "float64"),
-    ("warnings", "string"),
-    ("worker", "string"),
-)
-COLUMN_NAMES = tuple(name for name, _ in COLUMNS)
+from .columns import COLUMN_NAMES, COLUMNS
 
 
 @functools.lru_cache(maxsize=1)
