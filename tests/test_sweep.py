@@ -311,6 +311,53 @@ def test_cli_sweep_writes_tables_fields_and_plots(tmp_path, capsys):
     assert "12 already there, 0 computed" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    "option, value, changed",
+    [("--shift", "-1:1:1", lambda s: s.shifts == (-0.001, 0.0, 0.001)),
+     ("--load", "60kN", lambda s: s.loads == (60e3,)),
+     ("--method", "hertz,kp", lambda s: s.methods == ("hertz", "kp")),
+     ("--wheel", str(Path(__file__).parent / "data" / "MBench_S1002_v3.prw"),
+      lambda s: s.wheels[0].endswith("MBench_S1002_v3.prw")),
+     ("--rail", "60E2", lambda s: s.rails == ("60E2",)),
+     ("--name", "mine", lambda s: s.name == "mine"),
+     ("--inclination", "1/20", lambda s: dict(s.installation).get("inclination") == 0.05),
+     ("--young", "2e5MPa", lambda s: s.material.young_modulus == 2e11),
+     ("--poisson", "0.3", lambda s: s.material.poisson_ratio == 0.3),
+     ("--cells", "64", lambda s: s.grid.cells == 64),
+     ("--cell", "0.1mm", lambda s: s.grid.cell == pytest.approx(1e-4)),
+     ("--tol", "1e-6", lambda s: s.grid.tolerance == 1e-6),
+     ("--max-iter", "50", lambda s: s.grid.max_iterations == 50),
+     ("--strips", "21", lambda s: s.strips == 21 and {c.strips for c in s.cases()} == {21}),
+     ("--csv", None, lambda s: s.csv),
+     ("--no-plots", None, lambda s: not s.plots)],
+)
+def test_every_study_option_reaches_the_study(tmp_path, option, value, changed):
+    """Each documented study option of `tcontact sweep` changes the study it runs."""
+    from tcontact.cli import build_parser
+    from tcontact.cli.sweep import _study
+
+    base = ["sweep", "--out", str(tmp_path), "--shift", "0", "--load", "100kN", "--method", "grid"]
+    argv = base + ([option] if value is None else [f"{option}={value}"])
+    if option in ("--shift", "--load", "--method"):
+        argv = [a for i, a in enumerate(argv) if not (a == option or (i and argv[i - 1] == option))]
+        argv += [f"{option}={value}"]
+    study = _study(build_parser().parse_args(argv))
+    assert changed(study)
+    assert not changed(_study(build_parser().parse_args(base)))
+
+
+def test_plots_option_overrides_the_study_file(tmp_path):
+    from tcontact.cli import build_parser
+    from tcontact.cli.sweep import _study
+
+    path = tmp_path / "s.toml"
+    path.write_text('[sweep]\nload = "100kN"\nrx = 300\nry = 300\n[output]\nplots = false\n')
+    assert not _study(build_parser().parse_args(["sweep", str(path), "--out", str(tmp_path)])).plots
+    assert _study(build_parser().parse_args(["sweep", str(path), "--out", str(tmp_path), "--plots"])).plots
+    with pytest.raises(SystemExit):  # --plots with --no-plots: a usage error (exit 2)
+        build_parser().parse_args(["sweep", "--out", str(tmp_path), "--plots", "--no-plots"])
+
+
 def test_cli_rejects_bad_input_before_anything_runs(tmp_path):
     study = tmp_path / "s.toml"
     study.write_text('[sweep]\nload = "100kN"\nrx = 300\nry = 300\n[grid]\ncells = 40\ntolerence = 1e-6\n')

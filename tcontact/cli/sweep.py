@@ -56,7 +56,10 @@ def add_parser(subparsers) -> None:
     s.add_argument("--strips", help="strips of the strip, kp and kpec methods (default 31, 61, 61)")
     o = p.add_argument_group("output")
     o.add_argument("--csv", action="store_true", default=None, help="also write results.csv")
-    o.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
+    plots = o.add_mutually_exclusive_group()
+    plots.add_argument("--plots", action="store_true",
+                       help="write the report plots into OUT/plots (the default; overrides plots = false of a study file)")
+    plots.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
     o.add_argument("--quiet", action="store_true", help="no progress bar")
     e = p.add_argument_group("execution (default: a local pool of one process per core)")
     ex = e.add_mutually_exclusive_group()
@@ -88,6 +91,8 @@ def overrides_from(args: argparse.Namespace) -> dict:
         output["csv"] = True
     if args.no_plots:
         output["plots"] = False
+    if args.plots:
+        output["plots"] = True
     out["output"] = output
     return {k: v for k, v in out.items() if v != {}}
 
