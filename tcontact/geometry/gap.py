@@ -35,11 +35,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from ..errors import InvalidInputError, NoContactError, require_finite_positive
+from ..errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
 from ..gaps import Window
+from ..normal.grid import GridSettings, solve_grid
 from ..normal.hertz import hertz_exact
 from ..normal.methods import NormalProblem, solve
-from ..results import ContactResult
+from ..results import ContactResult, result_record
 from .installation import Installation
 from .profiles import MM, Profile
 from .search import ContactPoint, ContactSearch, contact_search
@@ -450,8 +451,6 @@ class WheelRailResult:
 
     def records(self) -> list[dict]:
         """One JSON-ready row per patch (result_record plus patch geometry), then the total."""
-        from ..results import result_record
-
         rows = []
         for p, r in zip(self.patches, self.results):
             row = {"patch": p.index}
@@ -582,9 +581,6 @@ def _vertical_approach(active, results, fallback: float) -> float:
 def _grid_split(search, patches, weights, load, e_star, approach0, grid_options, tol, max_iter,
                 load_component) -> WheelRailResult:
     """1-D root search on the common vertical approach with approach-controlled grid solves."""
-    from ..errors import NotConvergedError
-    from ..normal.grid import GridSettings, solve_grid
-
     settings = grid_options.pop("settings", None) or GridSettings()
     # A fixed window per patch (sized for 1.5× the Hertz approach) keeps N_i(δ) smooth.
     windows = {}

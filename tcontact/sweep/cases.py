@@ -23,6 +23,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from .. import backend
 from ..errors import (
     DomainTooSmallError,
     InvalidInputError,
@@ -315,7 +316,5 @@ def run_cases(cases: list[Case]) -> list[CaseResult]:
 
 def prepare_worker() -> None:
     """Initialise Taichi once per process (idempotent)."""
-    from .. import backend
-
     # The grid solver compiles its kernels on its first call and keeps that out of its wall time.
     backend.ensure_initialized()

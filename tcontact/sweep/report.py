@@ -26,6 +26,7 @@ from ..errors import InvalidInputError
 from ..geometry import Installation, contact_search, s1002, solve_wheel_rail, uic60
 from ..materials import STEEL, combined_modulus
 from ..units import parse_length
+from ..viz.recording import recording_from_args, write_rrd
 from .comparison import main_patch_rows
 from .execute import StudyReport, run_study
 from .paper import PAPER_METHODS, paper_study, table_1
@@ -93,8 +94,6 @@ def study_table(rows: list[dict], methods=PAPER_METHODS) -> str:
 
 def record_study_file(report: StudyReport, study: Study, path: Path) -> Path | None:
     """Write the study's recording to ``path`` from its stored rows; no file is left on failure."""
-    from ..viz.recording import recording_from_args
-
     if report.table is None or report.table.num_rows == 0:
         return None
     try:
@@ -109,7 +108,7 @@ def record_study_file(report: StudyReport, study: Study, path: Path) -> Path | N
 
 def detail_patch(out: Path) -> list[Path]:
     """The +3 mm, 100 kN patch: pressure map against strip and Hertz, and a recording with the profiles."""
-    from ..viz.recording import write_rrd
+    # tcontact.viz.report imports rerun (through viz.fields); only the demo's detail pays for it.
     from ..viz.report import save_pressure_plot
 
     e_star = combined_modulus(STEEL, STEEL)

@@ -47,6 +47,7 @@ from pathlib import Path
 
 from ..errors import InvalidInputError
 from ..materials import Material
+from ..normal.methods import available_methods
 from ..units import parse_angle, parse_length, parse_ratio, parse_stress, parse_values
 from .cases import Case, GridSpec
 
@@ -194,8 +195,6 @@ def parse_names(value, parse, what: str) -> tuple:
 
 
 def _parse_method(text) -> str:
-    from ..normal.methods import available_methods
-
     name = str(text).strip()
     known = available_methods()
     if name not in known:
