@@ -132,8 +132,8 @@ def test_not_converged_rows_exit_4(tmp_path):
     "argv",
     [["compare", "--sweep", "--load", "80kN"], ["compare", "--sweep", "--cell", "0.1mm"],
      ["compare", "--shifts=0"], ["compare", "--loads", "60kN"], ["compare", "--sweep-cell", "0.1mm"],
-     ["compare", "--out", "x"]],
-    ids=["load", "cell", "shifts", "loads", "sweep-cell", "out"],
+     ["compare", "--out", "x"], ["compare", "--overwrite"]],
+    ids=["load", "cell", "shifts", "loads", "sweep-cell", "out", "overwrite"],
 )
 def test_options_of_the_other_study_are_refused(argv, capsys):
     assert main(argv) == 2
@@ -151,3 +151,14 @@ def test_bad_input_exit_3(argv, capsys, tmp_path, monkeypatch):
     assert main(argv) == 3
     assert "error" in capsys.readouterr().err
     assert not (tmp_path / "never").exists()
+
+
+def test_sweep_into_another_study_needs_overwrite(tmp_path, capsys, taichi_cpu):
+    out = tmp_path / "s"
+    base = ["compare", "--sweep", "--loads", "100kN", "--methods", "hertz", "--out", str(out), "--json"]
+    assert main([*base, "--shifts", "0"]) == 0
+    assert main([*base, "--shifts", "1"]) == 3  # another study: refused, the folder's table kept
+    assert "--overwrite" in capsys.readouterr().err
+    assert main([*base, "--shifts", "1", "--overwrite"]) == 0
+    assert [r["shift_mm"] for r in _json_rows(capsys)] == [1.0]
+    assert (out / "results.previous.parquet").is_file()

@@ -35,7 +35,8 @@ EXIT_USAGE, EXIT_NOT_CONVERGED, EXIT_CASES_FAILED = 2, 4, 5
 
 #: Options of one study only: option -> (argparse dest, study it belongs to).
 TAB1_ONLY = {"--load": "load", "--cell": "cell"}
-SWEEP_ONLY = {"--loads": "loads", "--shifts": "shifts", "--sweep-cell": "sweep_cell", "--out": "out"}
+SWEEP_ONLY = {"--loads": "loads", "--shifts": "shifts", "--sweep-cell": "sweep_cell", "--out": "out",
+              "--overwrite": "overwrite"}
 
 
 def add_parser(subparsers) -> None:
@@ -61,6 +62,8 @@ def add_parser(subparsers) -> None:
     s.add_argument("--shifts", help="sweep shifts in mm, START:STOP:STEP or a list (default -10:10:1)")
     s.add_argument("--sweep-cell", help="grid cell of the sweep (default: the grid's own choice, 24 cells/semi-axis)")
     s.add_argument("--out", help="study folder of the sweep (default out/compare; reused to resume)")
+    s.add_argument("--overwrite", action="store_true",
+                   help="reuse an --out folder that holds another study (its old table is kept as results.previous.parquet)")
     add_recording_arguments(p)
     p.set_defaults(run=run)
 
@@ -68,7 +71,7 @@ def add_parser(subparsers) -> None:
 def _misplaced(args: argparse.Namespace) -> list[str]:
     """Options given that the chosen study does not use."""
     other = TAB1_ONLY if args.sweep else SWEEP_ONLY
-    return [opt for opt, dest in other.items() if getattr(args, dest) is not None]
+    return [opt for opt, dest in other.items() if getattr(args, dest) not in (None, False)]
 
 
 def _methods(text: str | None, allowed: tuple[str, ...]) -> list[str]:
@@ -120,7 +123,7 @@ def _sweep_rows(args: argparse.Namespace, rec) -> list[dict]:
         poisson=material.poisson_ratio,
     )
     out = Path(args.out or "out/compare")
-    report = run_study(study, out, progress=sys.stderr.isatty(), recording=rec)
+    report = run_study(study, out, progress=sys.stderr.isatty(), recording=rec, overwrite=args.overwrite)
     print(f"{report.total} cases in {out} ({report.skipped} already stored, {len(report.computed)} computed): "
           "results.parquet, results.csv, plots/", file=sys.stderr)
     return compare_rows(report.table.to_pylist())

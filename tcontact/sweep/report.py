@@ -155,7 +155,9 @@ def run_demo(plan: DemoPlan, *, progress: bool = True, on_step=None) -> DemoResu
         write_rows_csv(rows, plan.out / "tab1.csv")
         tab1_s = time.perf_counter() - start
         step(2, "S1002/UIC60 study")
-        report = run_study(plan.study, plan.out / "study", progress=progress)
+        # The demo's folder is its own output: a rerun with other shifts or loads replaces the
+        # study there (the study folder keeps the old table as results.previous.parquet).
+        report = run_study(plan.study, plan.out / "study", progress=progress, overwrite=True)
         record_study_file(report, plan.study, plan.out / "study.rrd")
         table = study_table(report.table.to_pylist())
         step(3, "the +3 mm patch in detail")
