@@ -22,12 +22,12 @@ import warnings
 import numpy as np
 
 from tcontact import STEEL, combined_modulus
-from tcontact.cli.compare import TABLE_1_CASES, parse_shifts
 from tcontact.errors import TContactError
 from tcontact.gaps import QuadraticGap
 from tcontact.normal.grid import GridSettings
 from tcontact.normal.methods import NormalProblem, solve
-from tcontact.units import parse_force, parse_length
+from tcontact.sweep.paper import TABLE_1_CASES
+from tcontact.units import parse_force, parse_length, parse_values
 
 METHODS = ("hertz", "hertz-table", "kp", "kpec", "strip", "grid")
 
@@ -54,7 +54,7 @@ def _cases(args, e_star):
 
     wheel, rail = s1002(), uic60()
     for load in [parse_force(v) for v in args.loads.split(",")]:
-        for shift in parse_shifts(args.shifts):
+        for shift in (s * 1e3 for s in parse_values(args.shifts, "length", "--shifts")):
             try:
                 problems = [
                     p for _, p in wheel_rail_problems(wheel, rail, Installation(shift=shift * 1e-3), load, e_star)
