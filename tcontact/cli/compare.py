@@ -59,7 +59,8 @@ def add_parser(subparsers) -> None:
     s = p.add_argument_group("--sweep: S1002 on UIC60, a study run into --out")
     s.add_argument("--sweep", action="store_true", help="the S1002/UIC60 lateral-shift sweep instead of Tab. 1")
     s.add_argument("--loads", help="sweep loads (default 60kN,100kN)")
-    s.add_argument("--shifts", help="sweep shifts in mm, START:STOP:STEP or a list (default -10:10:1)")
+    s.add_argument("--shifts", help="sweep shifts in mm, START:STOP:STEP or a list; write --shifts=-1:1:1 for a negative start "
+                   "(default -10:10:1)")
     s.add_argument("--sweep-cell", help="grid cell of the sweep (default: the grid's own choice, 24 cells/semi-axis)")
     s.add_argument("--out", help="study folder of the sweep (default out/compare; reused to resume)")
     s.add_argument("--overwrite", action="store_true",
