@@ -42,11 +42,10 @@ def test_table_1_rows_and_errors(capsys, tmp_path, taichi_cpu, e_star):
         # The paper's strip p_max (its Tab. 1) is 12–16 % above exact Hertz; ours is not.
         assert 12.0 < by[(case, "paper strip")]["err_hertz_p_max_pct"] < 16.0
         assert by[(case, "strip")]["strips"] == 31
-    # The paper's printed Hertz column is exact Hertz to its 4-5 printed digits (2a, area, p_max).
-    for case in cases:
-        paper = by[(case, "paper hertz")]
-        assert abs(paper["err_hertz_p_max_pct"]) < 0.01 or case != "300/300"
-    assert abs(by[("300/300", "paper hertz")]["err_hertz_axis_x_pct"]) < 0.05
+    # The paper's printed Hertz row of the sphere (300/300) is exact Hertz to its printed
+    # digits (2a = 11.65 mm, p_max = 1406.2 MPa).
+    sphere = by[("300/300", "paper hertz")]
+    assert abs(sphere["err_hertz_p_max_pct"]) < 0.01 and abs(sphere["err_hertz_axis_x_pct"]) < 0.05
     with open(path) as fh:
         header = next(csv.reader(fh))
     assert {"p_max_MPa", "area_mm2", "axis_x_mm", "err_grid_p_max_pct"} <= set(header)
