@@ -25,7 +25,7 @@ FAILED = ("grid", 60e3, 0.0)  # (method, load [N], shift [mm]) that did not conv
 
 
 def semi_axis_x(method, load, shift):
-    return 5.0 + shift + (0.5 if method == "grid" else 0.0) + load / 1e5
+    return 5.0 - shift + (0.5 if method == "grid" else 0.0) + load / 1e5  # largest at the first shift
 
 
 def p_max(method, load, shift):
@@ -116,6 +116,11 @@ def test_patch_gallery_one_scale_covering_p_max_x_right_y_up(study_folder):
         assert image.origin == "lower"  # y up
         x0, x1, y0, y1 = image.get_extent()
         assert x1 > x0 and y1 > y0  # x to the right, y up
+        # One length scale: every map is shown whole, inside the largest window (the first
+        # drawn, at -1 mm; imshow alone would leave the shared axes at the last, smallest one).
+        a = semi_axis_x("grid", 100e3, -1.0)
+        assert ax.get_xlim() == pytest.approx((-a - a / 20, a + a / 20))
+        assert ax.get_ylim() == pytest.approx((-2 * a - a / 20, 2 * a + a / 20))
     # The failed 60 kN, 0 mm case leaves its map out.
     assert len([ax for ax in figures["patches_grid_60kN.png"].axes if ax.get_images()]) == 2
 

@@ -179,16 +179,24 @@ def gallery_figure(data: StudyPlotData, store: StudyStore, method: str, group: t
     fig = Figure(figsize=(2.3 * ncols + 1.2, 2.4 * nrows + 0.8), layout="constrained")
     axes = np.atleast_1d(fig.subplots(nrows, ncols, sharex=True, sharey=True, squeeze=False)).ravel()
     image = None
+    extents = []
     for ax, (row, (x, y, p)) in zip(axes, maps):
         dx = x[1] - x[0] if x.size > 1 else 0.0
         dy = y[1] - y[0] if y.size > 1 else 0.0
         shown = np.ma.masked_where(p <= 0.0, p)
+        extents.append((x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2))
         image = ax.imshow(shown, origin="lower", cmap=PRESSURE_COLORMAP, vmin=0.0, vmax=vmax,
-                          extent=(x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2),
-                          interpolation="nearest")
+                          extent=extents[-1], interpolation="nearest")
         ax.set_title(f"{group_label(data.x_col, row[data.x_col])}\np_max {row['p_max_MPa']:.0f} MPa", fontsize=8)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
+    # One length scale on the page: every map inside the union of the windows (imshow sets
+    # the limits of the shared axes to the last image's window otherwise).
+    lo_x, hi_x = min(e[0] for e in extents), max(e[1] for e in extents)
+    lo_y, hi_y = min(e[2] for e in extents), max(e[3] for e in extents)
+    for ax in axes[: len(maps)]:
+        ax.set_xlim(lo_x, hi_x)
+        ax.set_ylim(lo_y, hi_y)
     for ax in axes[len(maps):]:
         ax.set_visible(False)
     for ax in axes.reshape(nrows, ncols)[-1]:
