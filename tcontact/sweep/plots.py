@@ -161,6 +161,13 @@ def _patch_field(fields: dict, patch: int):
     return x, y, p
 
 
+def _extent(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float, float]:
+    """(left, right, bottom, top) [mm] of cell-centred coordinates, cells included."""
+    dx = x[1] - x[0] if x.size > 1 else 0.0
+    dy = y[1] - y[0] if y.size > 1 else 0.0
+    return x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2
+
+
 def gallery_figure(data: StudyPlotData, store: StudyStore, method: str, group: tuple) -> Figure | None:
     """Pressure maps of ``method`` at every x value of ``group`` on one page, one colour scale.
 
@@ -174,27 +181,24 @@ def gallery_figure(data: StudyPlotData, store: StudyStore, method: str, group: t
     if not maps:
         return None
     vmax = max(float(f[2].max()) for _, f in maps)
+    extents = [_extent(x, y) for _, (x, y, _) in maps]
+    # One length scale on the page: every map inside the union of the windows (imshow alone
+    # would leave the shared axes at the last image's window).
+    lo_x, hi_x = min(e[0] for e in extents), max(e[1] for e in extents)
+    lo_y, hi_y = min(e[2] for e in extents), max(e[3] for e in extents)
     ncols = min(len(maps), 7)
     nrows = math.ceil(len(maps) / ncols)
-    fig = Figure(figsize=(2.3 * ncols + 1.2, 2.4 * nrows + 0.8), layout="constrained")
+    aspect = min(3.0, max(0.25, (hi_y - lo_y) / (hi_x - lo_x)))
+    fig = Figure(figsize=(2.3 * ncols + 1.2, nrows * (2.3 * aspect + 0.75) + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(nrows, ncols, sharex=True, sharey=True, squeeze=False)).ravel()
     image = None
-    extents = []
-    for ax, (row, (x, y, p)) in zip(axes, maps):
-        dx = x[1] - x[0] if x.size > 1 else 0.0
-        dy = y[1] - y[0] if y.size > 1 else 0.0
+    for ax, (row, (_, _, p)), extent in zip(axes, maps, extents):
         shown = np.ma.masked_where(p <= 0.0, p)
-        extents.append((x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2))
         image = ax.imshow(shown, origin="lower", cmap=PRESSURE_COLORMAP, vmin=0.0, vmax=vmax,
-                          extent=extents[-1], interpolation="nearest")
+                          extent=extent, interpolation="nearest")
         ax.set_title(f"{group_label(data.x_col, row[data.x_col])}\np_max {row['p_max_MPa']:.0f} MPa", fontsize=8)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
-    # One length scale on the page: every map inside the union of the windows (imshow sets
-    # the limits of the shared axes to the last image's window otherwise).
-    lo_x, hi_x = min(e[0] for e in extents), max(e[1] for e in extents)
-    lo_y, hi_y = min(e[2] for e in extents), max(e[3] for e in extents)
-    for ax in axes[: len(maps)]:
         ax.set_xlim(lo_x, hi_x)
         ax.set_ylim(lo_y, hi_y)
     for ax in axes[len(maps):]:
