@@ -212,6 +212,7 @@ RECORD_FIELDS: tuple[tuple[str, str], ...] = (
     ("centroid_mm", "float pair"),
     ("iterations", "int"),
     ("residual", "float"),
+    ("residual_measure", "str"),
     ("converged", "bool"),
     ("cells", "int pair"),
     ("cell_mm", "float pair"),
