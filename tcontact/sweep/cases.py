@@ -23,7 +23,6 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from .. import backend
 from ..errors import (
     DomainTooSmallError,
     InvalidInputError,
@@ -34,7 +33,7 @@ from ..errors import (
 )
 from ..gaps import QuadraticGap
 from ..materials import STEEL, Material, combined_modulus
-from ..normal.grid import GridSettings
+from ..normal.grid import GridSettings, warm_up
 from ..normal.methods import NormalProblem, solve
 from ..results import ContactResult
 from .columns import result_columns
@@ -315,6 +314,10 @@ def run_cases(cases: list[Case]) -> list[CaseResult]:
 
 
 def prepare_worker() -> None:
-    """Initialise Taichi once per process (idempotent)."""
-    # The grid solver compiles its kernels on its first call and keeps that out of its wall time.
-    backend.ensure_initialized()
+    """Initialise Taichi and compile every grid kernel once per process (idempotent).
+
+    Taichi compiles only in the thread that initialised it, and a Dask worker runs its tasks
+    in pool threads that come and go: compiling everything up front, in the thread that
+    initialises Taichi, keeps later tasks on other threads to calling compiled kernels.
+    """
+    warm_up()
