@@ -90,7 +90,7 @@ def test_sweep_is_the_study_engine(capsys, tmp_path, taichi_cpu):
                  "--strips", "41", "--out", str(out), "--inline", "--quiet", "--no-plots"]) == 0
     capsys.readouterr()
     # Same cases written differently (a range, --sweep-cell, --strips): found, not recomputed.
-    code = main(["compare", "--sweep", "--loads", "60kN", "--shifts=-1:0:1", "--methods", "hertz,strip,kpec,grid",
+    code = main(["compare", "--sweep", "--loads", "60kN", "--shifts", "-1:0:1", "--methods", "hertz,strip,kpec,grid",
                  "--sweep-cell", "0.25mm", "--strips", "41", "--out", str(out), "--json", "--rrd", str(tmp_path / "c.rrd")])
     assert code == 0
     captured = capsys.readouterr()
@@ -142,8 +142,9 @@ def test_options_of_the_other_study_are_refused(argv, capsys):
 @pytest.mark.parametrize(
     "argv",
     [["compare", "--load=-5kN"], ["compare", "--strips", "0"], ["compare", "--methods", "magic"],
-     ["compare", "--sweep", "--shifts=1:0:1", "--out", "never"], ["compare", "--sweep", "--loads", "5furlong"]],
-    ids=["negative-load", "zero-strips", "unknown-method", "reversed-range", "bad-unit"],
+     ["compare", "--sweep", "--shifts=1:0:1", "--out", "never"], ["compare", "--sweep", "--loads", "5furlong"],
+     ["compare", "--methods", "hertz", "--csv", "."]],
+    ids=["negative-load", "zero-strips", "unknown-method", "reversed-range", "bad-unit", "csv-is-a-folder"],
 )
 def test_bad_input_exit_3(argv, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

@@ -20,7 +20,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, UsageError
 from ..materials import Material
 from ..sweep.comparison import SWEEP_COLUMNS, TABLE_1_COLUMNS, compare_rows
 from ..sweep.execute import run_study
@@ -28,10 +28,10 @@ from ..sweep.paper import TABLE_1_METHODS, Table1Recorder, paper_study, table_1
 from ..sweep.store import write_rows_csv
 from ..units import parse_force, parse_length, parse_stress, parse_values
 from ..viz.recording import add_recording_arguments, recording_from_args
-from .common import add_material_arguments, format_table, print_json
+from .common import add_material_arguments, check_output_file, format_table, print_json
 
 SWEEP_METHODS = ("hertz", "strip", "kp", "kpec", "grid")
-EXIT_USAGE, EXIT_NOT_CONVERGED, EXIT_CASES_FAILED = 2, 4, 5
+EXIT_NOT_CONVERGED, EXIT_CASES_FAILED = 4, 5
 
 #: Options of one study only: option -> (argparse dest, study it belongs to).
 TAB1_ONLY = {"--load": "load", "--cell": "cell"}
@@ -59,8 +59,7 @@ def add_parser(subparsers) -> None:
     s = p.add_argument_group("--sweep: S1002 on UIC60, a study run into --out")
     s.add_argument("--sweep", action="store_true", help="the S1002/UIC60 lateral-shift sweep instead of Tab. 1")
     s.add_argument("--loads", help="sweep loads (default 60kN,100kN)")
-    s.add_argument("--shifts", help="sweep shifts in mm, START:STOP:STEP or a list; write --shifts=-1:1:1 for a negative start "
-                   "(default -10:10:1)")
+    s.add_argument("--shifts", help="sweep shifts in mm, START:STOP:STEP or a list, e.g. -10:10:1 (the default)")
     s.add_argument("--sweep-cell", help="grid cell of the sweep (default: the grid's own choice, 24 cells/semi-axis)")
     s.add_argument("--out", help="study folder of the sweep (default out/compare; reused to resume)")
     s.add_argument("--overwrite", action="store_true",
@@ -142,9 +141,9 @@ def exit_status(rows: list[dict]) -> int:
 def run(args: argparse.Namespace) -> int:
     misplaced = _misplaced(args)
     if misplaced:
-        study = "Tab. 1" if args.sweep else "--sweep"
-        print(f"tcontact compare: error: {', '.join(misplaced)} apply only to {study}", file=sys.stderr)
-        return EXIT_USAGE
+        raise UsageError(f"{', '.join(misplaced)} apply only to {'Tab. 1' if args.sweep else '--sweep'}")
+    if args.csv:
+        check_output_file(args.csv, "--csv")
     with recording_from_args(args) as rec:
         rows = _sweep_rows(args, rec) if args.sweep else _tab1_rows(args, rec)
     if args.csv:
