@@ -17,6 +17,9 @@ import argparse
 import sys
 
 from ..errors import InvalidInputError
+from ..sweep.execute import run_study
+from ..sweep.study import load_study, study_from_mapping
+from ..viz.recording import add_recording_arguments, recording_from_args
 
 EXIT_CASES_FAILED = 5
 EXIT_INTERRUPTED = 130
@@ -50,9 +53,13 @@ def add_parser(subparsers) -> None:
     s.add_argument("--cell", help="grid cell size, e.g. 0.1mm")
     s.add_argument("--tol", help="grid stopping tolerance (default 1e-8)")
     s.add_argument("--max-iter", help="grid iteration limit (default 2000)")
+    s.add_argument("--strips", help="strips of the strip, kp and kpec methods (default 31, 61, 61)")
     o = p.add_argument_group("output")
     o.add_argument("--csv", action="store_true", default=None, help="also write results.csv")
-    o.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
+    plots = o.add_mutually_exclusive_group()
+    plots.add_argument("--plots", action="store_true",
+                       help="write the report plots into OUT/plots (the default; overrides plots = false of a study file)")
+    plots.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
     o.add_argument("--quiet", action="store_true", help="no progress bar")
     o.add_argument(
         "--overwrite",
@@ -66,12 +73,7 @@ def add_parser(subparsers) -> None:
     ex.add_argument("--workers", type=int, help="start a local Dask cluster of N worker processes")
     ex.add_argument("--inline", action="store_true", help="run every case in this process")
     e.add_argument("--chunk", type=int, help="cases per task (default: automatic)")
-    try:
-        from ..viz.recording import add_recording_arguments
-    except ImportError:  # viz not installed: no recording options
-        pass
-    else:
-        add_recording_arguments(p)
+    add_recording_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -87,11 +89,15 @@ def overrides_from(args: argparse.Namespace) -> dict:
     out["material"] = {k: v for k, v in material.items() if v is not None}
     grid = {"cells": args.cells, "cell": args.cell, "tolerance": args.tol, "max_iterations": args.max_iter}
     out["grid"] = {k: v for k, v in grid.items() if v is not None}
+    if args.strips is not None:
+        out["strip"] = {"strips": args.strips}
     output = {}
     if args.csv:
         output["csv"] = True
     if args.no_plots:
         output["plots"] = False
+    if args.plots:
+        output["plots"] = True
     out["output"] = output
     return {k: v for k, v in out.items() if v != {}}
 
@@ -106,8 +112,6 @@ def _check_counts(args: argparse.Namespace) -> None:
 
 
 def _study(args: argparse.Namespace):
-    from ..sweep.study import load_study, study_from_mapping
-
     overrides = overrides_from(args)
     if args.study:
         return load_study(args.study, overrides)
@@ -116,8 +120,6 @@ def _study(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..sweep.execute import run_study
-
     _check_counts(args)
     study = _study(args)
     executor = "inline" if args.inline else "dask" if (args.scheduler or args.workers) else "local"
@@ -140,10 +142,16 @@ def run(args: argparse.Namespace) -> int:
     done = report.skipped + len(report.computed)
     print(
         f"{done}/{report.total} cases stored ({report.skipped} already there, {len(report.computed)} "
-        f"computed, {len(report.failed)} failed, {report.lost} lost) in {report.wall_s:.1f} s"
+        f"computed, {report.lost} lost) in {report.wall_s:.1f} s"
         + (f" on {report.executor}" if report.executor else ""),
         file=sys.stderr,
     )
+    if report.failed_stored:
+        print(
+            f"{len(report.failed_stored)} stored cases failed ({len(report.failed)} of them computed by this run): "
+            "their rows say why (status, error)",
+            file=sys.stderr,
+        )
     print(f"results: {report.out_dir / 'results.parquet'}", file=sys.stderr)
     if report.interrupted:
         print("interrupted: run the same command again to compute the missing cases", file=sys.stderr)
@@ -151,14 +159,8 @@ def run(args: argparse.Namespace) -> int:
     if report.lost:
         print("some cases were lost to worker failures: run the same command again", file=sys.stderr)
         return EXIT_CASES_FAILED
-    return EXIT_CASES_FAILED if report.failed else 0
+    return EXIT_CASES_FAILED if report.failed_stored else 0
 
 
 def _recording(args: argparse.Namespace):
-    import contextlib
-
-    try:
-        from ..viz.recording import recording_from_args
-    except ImportError:
-        return contextlib.nullcontext(None)
     return recording_from_args(args, application_id="tcontact-sweep")
