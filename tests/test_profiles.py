@@ -136,33 +136,52 @@ def test_point_profile_reproduces_analytic_curvature():
     p = PointProfile(y, w.z(y), name="B", body="wheel")
     yy = np.linspace(-20, 25, 301) * MM
     np.testing.assert_allclose(p.z(yy), w.z(yy), atol=1e-12)
-    np.testing.assert_allclose(p.curvature(yy), w.curvature(yy), atol=2e-3)  # 1/m, vs 1/0.3 m
+    # The local fit over 2 mm reproduces the analytic curvature to 0.1 % (vs 1/0.3 m).
+    np.testing.assert_allclose(p.curvature(yy), w.curvature(yy), rtol=1e-3, atol=2e-3)
     assert p.untrusted == ()
 
 
-def test_noisy_points_warn_and_smoothing_helps():
+@pytest.mark.parametrize("sigma", [2e-6, 3e-6])
+def test_noisy_points_get_a_longer_fit_and_an_honest_error(sigma):
     rng = np.random.default_rng(1)
     y = np.linspace(-30, 30, 601) * MM
     rail = uic60()
-    z = rail.z(y) + rng.normal(0.0, 2e-6, y.size)  # 2 µm measurement noise
-    with pytest.warns(ProfileCurvatureWarning, match="not trustworthy"):
-        raw = PointProfile(y, z, name="noisy", body="rail")
-    assert raw.untrusted and not raw.curvature_trusted(np.array([0.0]))[0]
-    yy = np.linspace(-5, 5, 101) * MM
-    err_raw = np.max(np.abs(raw.curvature(yy) - rail.curvature(yy)))
-    smooth = PointProfile(y, z, name="noisy", body="rail", smoothing=3e-3, warn=False)
-    err_smooth = np.max(np.abs(smooth.curvature(yy) - rail.curvature(yy)))
-    assert err_smooth < 0.1 * err_raw
-    assert err_smooth < 0.3 * rail.curvature(0.0)
+    z = rail.z(y) + rng.normal(0.0, sigma, y.size)  # µm measurement noise
+    p = PointProfile(y, z, name="noisy", body="rail", warn=False)
+    assert p.noise == pytest.approx(sigma, rel=0.25)  # the fourth-difference estimate
+    # The automatic fit length grows with the noise (about 12..16 mm here, at most 20 mm).
+    assert 10 * MM < np.median(p.windows) <= 20 * MM
+    exact = rail.curvature(y)
+    err = np.abs(p.curvature(y) - exact)
+    ok = p.curvature_trusted(y)
+    # The crown (R300, |y| < 10.2 mm) is trusted at |y| <= 4 mm and right there to 2 %.
+    centre = np.abs(y) <= 4 * MM
+    assert ok[centre].all() and np.all(err[centre] < 0.02 * np.abs(exact[centre]))
+    # Wherever trusted, the value is within the trust tolerance 5 % |κ| + 0.1 /m.
+    assert np.all(err[ok] <= 0.05 * np.abs(exact[ok]) + 0.1)
+    # The R300/R80 joint at ±10.2 mm, blended over the window, is not trusted.
+    assert not p.curvature_trusted(np.array([-10.2, -8.0, 8.0, 10.2]) * MM).any()
+    # A short fit on the same noisy points: the error estimate says so.
+    short = PointProfile(y, z, name="noisy", body="rail", curvature_length=1 * MM, warn=False)
+    assert not short.curvature_trusted(np.array([0.0]))[0]
+    assert short.curvature_error(0.0) > 0.5 * rail.curvature(0.0)
+
+
+def test_mostly_untrusted_profile_warns_with_cli_spelling():
+    rng = np.random.default_rng(2)
+    y = np.linspace(-30, 30, 601) * MM
+    z = uic60().z(y) + rng.normal(0.0, 3e-6, y.size)
+    with pytest.warns(ProfileCurvatureWarning, match="--rail-curvature-length"):
+        PointProfile(y, z, name="noisy", body="rail", curvature_length=1 * MM)
 
 
 def test_kink_is_flagged():
     y = np.linspace(-20, 20, 401) * MM
     z = 0.05 * np.abs(y)  # a V: kink at 0
-    with pytest.warns(ProfileCurvatureWarning):
-        p = PointProfile(y, z + y**2, name="kink", body="rail")
+    p = PointProfile(y, z + y**2, name="kink", body="rail")
     assert not p.curvature_trusted(np.array([0.0]))[0]
     assert p.curvature_trusted(np.array([10 * MM]))[0]
+    assert p.curvature(10 * MM) == pytest.approx(2.0 / (1 + (0.05 + 0.02) ** 2) ** 1.5, rel=1e-3)
 
 
 @pytest.mark.parametrize(

@@ -30,14 +30,14 @@ def _max_dev(profile, reference, limit):
 
 
 def test_simpack_wheel_matches_s1002():
-    with pytest.warns(ProfileCurvatureWarning, match="not trustworthy"):
-        w = read_simpack(DATA / "MBench_S1002_v3.prw")  # stored mirrored: mirror.y = 1 in its header
+    w = read_simpack(DATA / "MBench_S1002_v3.prw")  # stored mirrored: mirror.y = 1 in its header
     assert w.body == "wheel" and w.y_min < -69 * MM and w.y_max == pytest.approx(60 * MM)
     assert _max_dev(w, s1002(), 1.0) < 0.01
     # Interpolated surface and curvature on the tread, away from section joints.
     y = np.linspace(-20, 25, 91) * MM
     np.testing.assert_allclose(w.z(y), s1002().z(y), atol=1e-5 * MM)
-    np.testing.assert_allclose(w.curvature(y), s1002().curvature(y), atol=0.05)  # 1/m, R ≈ 0.4 m
+    # Curvature from the local fit on 0.35 mm points: within 1 % of the analytic S1002.
+    np.testing.assert_allclose(w.curvature(y), s1002().curvature(y), rtol=0.01, atol=0.01)
     # Curvature jumps at section joints (E/F at −39.76, A/B at 32.16 mm) are flagged, the
     # smooth tread is not.
     flagged = w.curvature_trusted(np.array([-39.76, 32.16, 0.0, -20.0]) * MM)

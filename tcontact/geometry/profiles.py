@@ -17,9 +17,9 @@ Two kinds of profile:
 - :class:`SectionProfile`: piecewise analytic (polynomials, lines, circular arcs) with
   exact slope and curvature; the built-ins :func:`s1002`, :func:`uic60` (60E1) and
   :func:`rail_60e2` are of this kind.
-- :class:`PointProfile`: measured or tabulated points, interpolated by a cubic spline,
-  optionally a smoothing spline (see :class:`PointProfile` for the smoothing and the
-  curvature trust check).
+- :class:`PointProfile`: measured or tabulated points: a cubic spline (optionally through
+  smoothed points) for the gap, a local least-squares fit for the curvature with an error
+  estimate and a trust flag (see :class:`PointProfile` and :mod:`tcontact.geometry.curvature`).
 """
 
 from __future__ import annotations
@@ -95,6 +95,10 @@ class Profile:
     def curvature_trusted(self, y) -> np.ndarray:
         """Boolean mask: True where :meth:`curvature` can be trusted (always for exact profiles)."""
         return np.ones(np.shape(y), dtype=bool)
+
+    def curvature_error(self, y) -> np.ndarray:
+        """Estimated error of :meth:`curvature` [1/m]: 0 for exact profiles."""
+        return np.zeros(np.shape(y))
 
     def points(self, step: float = 0.1 * MM) -> tuple[np.ndarray, np.ndarray]:
         """Sample (y, z) [m] on [y_min, y_max] with lateral spacing about ``step`` [m]."""
@@ -384,57 +388,70 @@ def validate_points(y, z, name: str = "profile", min_points: int = 5) -> tuple[n
         what = "duplicated point" if z[k] == z[k + 1] else "vertical step"
         raise InvalidInputError(
             f"{name}: {what} at y = {y[k] / MM:.6g} mm (points {k} and {k + 1}); y must be "
-            "strictly monotone: remove duplicates or crop vertical parts (y_range=...)"
+            "strictly monotone: remove duplicates or crop vertical parts (--wheel-crop / --rail-crop; "
+            "Python: y_range=)"
         )
     if not np.all(dy > 0):
         k = int(np.flatnonzero(dy < 0)[0])
         raise InvalidInputError(
             f"{name}: y is not sorted/monotone at point {k + 1} (y = {y[k + 1] / MM:.6g} mm after "
             f"{y[k] / MM:.6g} mm); a profile must be a function z(y): sort the points or crop the "
-            "overhanging part (y_range=...)"
+            "overhanging part (--wheel-crop / --rail-crop; Python: y_range=)"
         )
     return y, z
 
 
-def _robust_noise(y: np.ndarray, z: np.ndarray) -> float:
-    """Estimate of the point noise σ [m] from fourth divided differences (smooth parts vanish)."""
-    if y.size < 9:
-        return 0.0
-    # On a (nearly) uniform grid Δ⁴z of white noise has standard deviation √70 σ; a smooth
-    # profile contributes h⁴ z'''' which is negligible at sub-mm spacing.
-    d4 = np.diff(z, 4)
-    mad = np.median(np.abs(d4 - np.median(d4)))
-    return float(1.4826 * mad / math.sqrt(70.0))
+def option_hint(body: str, key: str) -> str:
+    """How to set reader option ``key`` for ``body``: the CLI spelling first, then Python's.
+
+    ``option_hint("wheel", "smoothing")`` → "--wheel-smoothing (Python: smoothing=)".
+    """
+    return f"--{body}-{key.replace('_', '-')} (Python: {key}=)"
+
+
+def parametric_smoothing(y: np.ndarray, z: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points [m] smoothed along their arc length s over about ``length`` [m].
+
+    y(s) and z(s) are each replaced by the cubic smoothing spline minimising
+    Σ (v_i − f(s_i))² + λ ∫ f''² ds (Reinsch 1967; scipy ``make_smoothing_spline``) with
+    λ = L⁴ / h̄ (h̄ the mean point distance), so the points are averaged over about L.
+    Smoothing along s rather than z(y) keeps steep flanks (a flange face at 70°) intact: the
+    bias is about L⁴ times the fourth s-derivative, 1.4 µm on a 13 mm arc with L = 1 mm.
+    """
+    from scipy.interpolate import make_smoothing_spline
+
+    from .curvature import arc_length
+
+    s = arc_length(y, z) / MM
+    lam = (length / MM) ** 4 / (s[-1] / (s.size - 1))
+    ys = make_smoothing_spline(s, y / MM, lam=lam)(s) * MM
+    zs = make_smoothing_spline(s, z / MM, lam=lam)(s) * MM
+    return ys, zs
 
 
 @dataclass(frozen=True, eq=False)
 class PointProfile(Profile):
-    """A profile given by points (y, z) [m], interpolated by a cubic spline.
+    """A profile given by points (y, z) [m]: a spline for the gap, a local fit for curvature.
 
-    Smoothing: ``smoothing`` is a length L [m]. With L = 0 (default) the spline interpolates
-    the points (scipy ``make_interp_spline``, k = 3, not-a-knot). With L > 0 it is the cubic
-    smoothing spline minimising Σ (z_i − f(y_i))² + λ ∫ f''² dy (Reinsch; scipy
-    ``make_smoothing_spline``) with λ = L⁴ / h̄, h̄ the mean point spacing: the spline then
-    averages the points over about L, so noise of amplitude σ changes the curvature by
-    about σ / L² instead of σ / h̄². Smoothing rounds real features shorter than L (a
-    13 mm gauge corner wants L ≲ 1 mm).
+    Gap (z and slope, :meth:`derivatives`): with ``smoothing`` L = 0 the not-a-knot cubic
+    spline through the points (scipy ``make_interp_spline``); with L > 0 the spline through
+    the points smoothed along their arc length over about L (:func:`parametric_smoothing`),
+    which removes measurement noise that would otherwise be roughness in the gap and create
+    spurious contact points. Smoothing rounds real features shorter than L.
 
-    Trust: curvature is flagged untrustworthy (:meth:`curvature_trusted` False, and one
-    :class:`ProfileCurvatureWarning` at construction naming the y ranges) where
-      - the curvature noise σ̂ / L_eff² exceeds 10 % of |κ| + 1/(5 m) (σ̂ the noise estimated
-        from fourth differences of the points, L_eff = max(L, h̄)), or
-      - a kink: the turning angle between consecutive point segments exceeds five times
-        the median angle of its neighbourhood and 0.02 rad, or
-      - a jump of curvature (a joint of arcs and lines): the Menger
-        curvature of consecutive point triples changes by more than 25 % and 1/m; the spline
-        smears such a jump over a few points, or
-      - the local point spacing exceeds |R|/4 (the points cannot resolve that radius).
+    Curvature (:meth:`curvature`, :meth:`radius`): not the spline's second derivative (it
+    amplifies the points' last digits) but a local cubic least-squares fit to the raw points
+    over a window W along the arc (:mod:`tcontact.geometry.curvature`): automatic from the
+    estimated point noise (2..20 mm, at most 0.4 |R|), or ``curvature_length`` if given.
+    :meth:`curvature_error` gives the estimated error of each value; :meth:`curvature_trusted`
+    is True where it is at most 5 % of |κ| + 0.1 /m and the points resolve the radius.
 
     Attributes:
-        y_points, z_points: the validated points [m], shape (n,), y increasing.
-        smoothing: smoothing length L [m].
-        noise: estimated point noise σ̂ [m].
-        untrusted: list of (y_lo, y_hi) [m] ranges where curvature is not trustworthy.
+        y_points, z_points: the validated raw points [m], shape (n,), y increasing.
+        smoothing: gap smoothing length L [m].
+        curvature_length: curvature fit length [m], None for automatic.
+        noise: estimated point scatter σ̂ [m].
+        untrusted: tuple of (y_lo, y_hi) [m] ranges where curvature is not trustworthy.
     """
 
     y_points: np.ndarray
@@ -443,88 +460,83 @@ class PointProfile(Profile):
     body: str = "wheel"
     smoothing: float = 0.0
     warn: bool = True
+    curvature_length: float | None = None
     exact: bool = False
     y_min: float = field(init=False)
     y_max: float = field(init=False)
     noise: float = field(init=False)
     untrusted: tuple = field(init=False)
+    y_smoothed: np.ndarray = field(init=False, repr=False)
+    z_smoothed: np.ndarray = field(init=False, repr=False)
+    windows: np.ndarray = field(init=False, repr=False)
     _spline: object = field(init=False, repr=False)
+    _kappa_points: np.ndarray = field(init=False, repr=False)
+    _error_points: np.ndarray = field(init=False, repr=False)
     _trusted_points: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        from scipy.interpolate import make_interp_spline, make_smoothing_spline
+        from scipy.interpolate import make_interp_spline
+
+        from . import curvature as cv
 
         if self.body not in BODIES:
             raise InvalidInputError(f"body {self.body!r} must be one of {BODIES}")
         y, z = validate_points(self.y_points, self.z_points, self.name)
         if not (math.isfinite(self.smoothing) and self.smoothing >= 0.0):
-            raise InvalidInputError(f"smoothing length {self.smoothing} m must be finite and >= 0")
-        object.__setattr__(self, "y_points", y)
-        object.__setattr__(self, "z_points", z)
-        object.__setattr__(self, "y_min", float(y[0]))
-        object.__setattr__(self, "y_max", float(y[-1]))
-        h_mean = (y[-1] - y[0]) / (y.size - 1)
-        if self.smoothing > 0.0:
-            # Work in mm so that λ stays well scaled for the solver.
-            lam = (self.smoothing / MM) ** 4 / (h_mean / MM)
-            spline_mm = make_smoothing_spline(y / MM, z / MM, lam=lam)
-        else:
-            spline_mm = make_interp_spline(y / MM, z / MM, k=3)
-        object.__setattr__(self, "_spline", spline_mm)
-        noise = _robust_noise(y, z)
-        object.__setattr__(self, "noise", noise)
-        trusted = self._trust_mask(y, z, noise, max(self.smoothing, h_mean))
-        object.__setattr__(self, "_trusted_points", trusted)
-        ranges = _false_ranges(y, trusted)
-        object.__setattr__(self, "untrusted", tuple(ranges))
-        # Ranges narrower than 1 µm (rounding of the last digits at a profile end) stay in the
-        # mask but are not worth a warning.
-        ranges = [r for r in ranges if r[1] - r[0] > 1e-6]
-        if ranges and self.warn:
-            text = ", ".join(f"[{a / MM:.2f}, {b / MM:.2f}]" for a, b in ranges[:6])
-            more = f" and {len(ranges) - 6} more" if len(ranges) > 6 else ""
-            warnings.warn(
-                f"{self.body} profile {self.name!r}: curvature not trustworthy for y in {text}{more} mm "
-                f"(noise {noise / MM * 1e3:.2g} µm, smoothing {self.smoothing / MM:g} mm; noise, kinks, "
-                "joints of arcs or coarse points); against noise give a smoothing length (e.g. "
-                "smoothing=0.5e-3 m), against coarse points finer ones",
-                ProfileCurvatureWarning,
-                stacklevel=3,
+            raise InvalidInputError(
+                f"{self.name}: smoothing length {self.smoothing / MM:g} mm must be finite and >= 0 "
+                f"({option_hint(self.body, 'smoothing')})"
             )
+        if self.curvature_length is not None and not (
+            math.isfinite(self.curvature_length) and self.curvature_length > 0
+        ):
+            raise InvalidInputError(
+                f"{self.name}: curvature length {self.curvature_length / MM:g} mm must be > 0 "
+                f"({option_hint(self.body, 'curvature_length')})"
+            )
+        set_ = object.__setattr__
+        set_(self, "y_points", y)
+        set_(self, "z_points", z)
+        set_(self, "y_min", float(y[0]))
+        set_(self, "y_max", float(y[-1]))
+        ys, zs = (y, z) if self.smoothing == 0.0 else parametric_smoothing(y, z, self.smoothing)
+        if self.smoothing > 0.0 and not np.all(np.diff(ys) > 0):
+            k = int(np.flatnonzero(np.diff(ys) <= 0)[0])
+            raise InvalidInputError(
+                f"{self.name}: smoothing over {self.smoothing / MM:g} mm folds the profile near y = "
+                f"{ys[k] / MM:.2f} mm (a near-vertical part); crop it ({option_hint(self.body, 'crop')}) "
+                f"or smooth less ({option_hint(self.body, 'smoothing')})"
+            )
+        set_(self, "y_smoothed", ys)
+        set_(self, "z_smoothed", zs)
+        set_(self, "_spline", make_interp_spline(ys / MM, zs / MM, k=3))
+        noise = cv.point_noise(y, z)
+        set_(self, "noise", noise)
+        windows = cv.curvature_windows(y, z, noise, self.curvature_length)
+        kappa, error = cv.local_fit(y, z, windows, noise)
+        trusted = cv.trusted(kappa, error, y)
+        set_(self, "windows", windows)
+        set_(self, "_kappa_points", kappa)
+        set_(self, "_error_points", error)
+        set_(self, "_trusted_points", trusted)
+        set_(self, "untrusted", tuple(_false_ranges(y, trusted)))
+        self._warn_if_mostly_untrusted()
 
-    def _trust_mask(self, y, z, noise, l_eff) -> np.ndarray:
-        kappa = np.abs(self.curvature(y))
-        ok = noise / l_eff**2 <= 0.1 * kappa + 0.2
-        # Kinks: turning angle between consecutive segments.
-        ang = np.arctan2(np.diff(z), np.diff(y))
-        turn = np.abs(np.diff(ang))
-        if turn.size >= 3:
-            from scipy.ndimage import median_filter
-
-            local = median_filter(turn, size=min(9, turn.size), mode="nearest")
-            kink = (turn > 5.0 * local) & (turn > 0.02)
-            bad = np.zeros(y.size, dtype=bool)
-            idx = np.flatnonzero(kink) + 1
-            for d in (-1, 0, 1):
-                bad[np.clip(idx + d, 0, y.size - 1)] = True
-            ok &= ~bad
-        # Jumps of curvature (joints of arcs and lines): a C² spline smears them over a few
-        # points, so the radius right at a joint is neither side's. Menger curvature of
-        # consecutive point triples is exact on arcs and lines and shows the jump.
-        if y.size >= 5:
-            menger = _menger_curvature(y, z)
-            jump = np.abs(np.diff(menger))
-            scale = np.maximum(np.abs(menger[1:]), np.abs(menger[:-1]))
-            at = np.flatnonzero((jump > 0.25 * scale) & (jump > 1.0))
-            bad = np.zeros(y.size, dtype=bool)
-            for d in range(-1, 4):
-                bad[np.clip(at + d, 0, y.size - 1)] = True
-            ok &= ~bad
-        spacing = np.empty_like(y)
-        spacing[1:-1] = 0.5 * (y[2:] - y[:-2])
-        spacing[0], spacing[-1] = y[1] - y[0], y[-1] - y[-2]
-        ok &= spacing * kappa <= 0.25
-        return ok
+    def _warn_if_mostly_untrusted(self) -> None:
+        # Joints of arcs are always flagged (their curvature jumps); only a profile whose
+        # curvature is mostly untrustworthy is worth a warning before any contact is found.
+        bad = sum(b - a for a, b in self.untrusted)
+        if not self.warn or bad <= 0.25 * (self.y_max - self.y_min):
+            return
+        warnings.warn(
+            f"{self.body} profile {self.name!r}: curvature not trustworthy over {bad / MM:.1f} of "
+            f"{(self.y_max - self.y_min) / MM:.1f} mm (point noise {self.noise / MM * 1e3:.2g} µm, "
+            f"curvature fit over {float(np.median(self.windows)) / MM:.3g} mm); Hertz and KP results "
+            f"there will be flagged; a longer fit ({option_hint(self.body, 'curvature_length')}) or "
+            "finer points help",
+            ProfileCurvatureWarning,
+            stacklevel=3,
+        )
 
     def derivatives(self, y):
         y = _as_array(y)
@@ -533,23 +545,23 @@ class PointProfile(Profile):
         s = self._spline
         return s(y_mm) * MM, s(y_mm, 1), s(y_mm, 2) / MM
 
+    def curvature(self, y) -> np.ndarray:
+        """Signed lateral curvature 1/R [1/m] from the local fit (linear between points)."""
+        y = _as_array(y)
+        self._check_range(y)
+        kappa_z = np.interp(y, self.y_points, self._kappa_points)
+        return kappa_z if self.body == "rail" else -kappa_z
+
+    def curvature_error(self, y) -> np.ndarray:
+        """Estimated error of :meth:`curvature` [1/m] (see :mod:`tcontact.geometry.curvature`)."""
+        y = _as_array(y)
+        self._check_range(y)
+        return np.interp(y, self.y_points, self._error_points)
+
     def curvature_trusted(self, y) -> np.ndarray:
         y = _as_array(y)
         k = np.clip(np.searchsorted(self.y_points, y), 1, self.y_points.size - 1)
         return self._trusted_points[k - 1] & self._trusted_points[k]
-
-
-def _menger_curvature(y: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """|curvature| [1/m] of the circle through points i, i+1, i+2; shape (n − 2,)."""
-    ax, ay = y[:-2], z[:-2]
-    bx, by = y[1:-1], z[1:-1]
-    cx, cy = y[2:], z[2:]
-    cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-    ab = np.hypot(bx - ax, by - ay)
-    bc = np.hypot(cx - bx, cy - by)
-    ca = np.hypot(ax - cx, ay - cy)
-    return 2.0 * np.abs(cross) / (ab * bc * ca)
-
 
 def _false_ranges(y: np.ndarray, ok: np.ndarray) -> list[tuple[float, float]]:
     ranges = []
