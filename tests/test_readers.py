@@ -72,9 +72,11 @@ def test_inclined_rail_files_match_uic60(reader):
         r = reader(inclination=1 / 40)
     assert _max_dev(r, uic60(), 36.5 * MM) < 0.01
     assert r.z(0.0) == pytest.approx(0.0, abs=1e-3 * MM)
-    # Without un-inclining, the reader notices the cant and the points do not match.
-    with pytest.warns(ProfileConventionWarning, match="looks inclined"):
-        raw = reader()
+    # Without un-inclining, the reader notices the cant and refuses, naming the CLI option;
+    # declared not inclined (0), the points indeed do not match.
+    with pytest.raises(InvalidInputError, match="looks inclined.*--rail-file-inclination 1/40"):
+        reader()
+    raw = reader(inclination=0)
     y = np.linspace(-20, 20, 41) * MM
     assert np.max(np.abs(raw.z(y) - uic60().z(y))) > 0.1 * MM
 
@@ -89,12 +91,12 @@ def test_csv_reader_units_and_convention(tmp_path):
     back = read_csv(f, "wheel", unit="m", z_up=True, mirror_y=True)
     assert _max_dev(back, s1002(), 1.0) < 0.01
     # Wrong unit: metres read as millimetres.
-    with pytest.raises(InvalidInputError, match="spans .* mm laterally"):
+    with pytest.raises(InvalidInputError, match="spans .* mm laterally.*it fits m .*--wheel-unit"):
         read_csv(f, "wheel", z_up=True, mirror_y=True)
     # Wrong convention: flange on the +y side, or z upwards.
-    with pytest.raises(InvalidInputError, match="mirror_y=True"):
+    with pytest.raises(InvalidInputError, match="--wheel-mirror"):
         read_csv(f, "wheel", unit="m", z_up=True)
-    with pytest.raises(InvalidInputError, match="z_up=True"):
+    with pytest.raises(InvalidInputError, match="--wheel-z-up"):
         read_csv(f, "wheel", unit="m", mirror_y=True)
     r = tmp_path / "rail_up.csv"
     yr = np.linspace(-30, 30, 301)
@@ -110,8 +112,7 @@ def test_csv_reader_units_and_convention(tmp_path):
         ("y_mm,z_mm\n0,0\n1,1\nx,2\n", "not numeric"),
         ("0,0\n1,1\n2,nan\n3,1\n4,0\n5,1\n", "not finite"),
         ("0,0\n10,1\n20,2\n", "too few"),
-        ("0,0\n10,1\n10,1\n20,2\n30,3\n40,4\n", "duplicated"),
-        ("0,0\n20,1\n10,2\n30,3\n40,4\n50,5\n", "not sorted"),
+        ("0,0\n30,1\n10,2\n40,3\n20,4\n50,5\n", "runs back .* --rail-crop"),
         ("", "no data"),
     ],
 )

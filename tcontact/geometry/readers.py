@@ -47,6 +47,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InvalidInputError
+from .cleanup import clean_points
 from .profiles import BODIES, BUILTIN_NAMES, MM, PointProfile, Profile, builtin, validate_points
 
 GAUGE_DEPTH = 14.0 * MM
@@ -54,6 +55,10 @@ GAUGE_DEPTH = 14.0 * MM
 
 class ProfileConventionWarning(UserWarning):
     """A profile file may use another convention than the one it was read with."""
+
+
+class ProfileCleanupWarning(UserWarning):
+    """Points of a profile file were repaired (one line per repair, see :mod:`.cleanup`)."""
 
 
 # ---------------------------------------------------------------------------- helpers
@@ -79,15 +84,42 @@ def _check_body(body: str) -> None:
         raise InvalidInputError(f"body {body!r} must be one of {BODIES}")
 
 
-def check_convention(y: np.ndarray, z: np.ndarray, body: str, name: str) -> None:
+#: Plausible lateral spans [mm] of a measured profile (a tread-only wheel trace spans ~40 mm,
+#: a full S1002 130 mm; a rail head ~70 mm, down to ~25 mm for a crown-only trace).
+PLAUSIBLE_SPAN_MM = {"wheel": (40.0, 200.0), "rail": (25.0, 200.0)}
+#: Length units a file could have been written in, with their size in mm.
+OTHER_UNITS_MM = {"cm": 10.0, "inch": 25.4, "m": 1000.0, "µm": 1e-3}
+
+
+def likely_units(span_mm: float, body: str) -> list[str]:
+    """Units other than mm in which a span of ``span_mm`` (read as mm) is plausible for ``body``."""
+    lo, hi = PLAUSIBLE_SPAN_MM[body]
+    return [u for u, f in OTHER_UNITS_MM.items() if lo <= span_mm * f <= hi]
+
+
+def check_unit(y: np.ndarray, body: str, name: str, how: str) -> None:
+    """Refuse points [m] whose lateral span fits another length unit better than the one read.
+
+    ``how`` says how to set the unit (e.g. "--wheel-unit (Python: unit=)").
+    """
+    span_mm = float(y[-1] - y[0]) / MM
+    lo, hi = PLAUSIBLE_SPAN_MM[body]
+    if lo <= span_mm <= hi:
+        return
+    units = likely_units(span_mm, body)
+    guess = (
+        f"it fits {' or '.join(units)} (span {' / '.join(f'{span_mm * OTHER_UNITS_MM[u]:.4g} mm' for u in units)})"
+        if units else "no common length unit makes it plausible"
+    )
+    raise InvalidInputError(
+        f"{name}: the {body} profile spans {span_mm:.4g} mm laterally, outside the plausible "
+        f"{lo:g}..{hi:g} mm; {guess}: give the file's unit with {how}"
+    )
+
+
+def check_convention(y: np.ndarray, z: np.ndarray, body: str, name: str, unit_how: str | None = None) -> None:
     """Raise :class:`InvalidInputError` where points (m, sorted by y) break the convention."""
-    span = float(y[-1] - y[0])
-    if not 10.0 * MM <= span <= 400.0 * MM:
-        hint = " (a file in m read as mm?)" if span < 10 * MM else " (a file in µm or 0.1 mm?)"
-        raise InvalidInputError(
-            f"{name}: the profile spans {span / MM:.4g} mm laterally; a {body} profile spans "
-            f"10..400 mm{hint}: check the unit"
-        )
+    check_unit(y, body, name, unit_how or f"--{body}-unit (Python: unit=)")
     z_span = float(z.max() - z.min())
     if z_span <= 0.0:
         raise InvalidInputError(f"{name}: all z values are equal; this is not a {body} profile")
@@ -98,12 +130,12 @@ def check_convention(y: np.ndarray, z: np.ndarray, body: str, name: str) -> None
             raise InvalidInputError(
                 f"{name}: the wheel's largest z is {up / MM:.3g} mm above the median but its smallest "
                 f"{down / MM:.3g} mm below: z seems to point upwards (this package: z positive "
-                "downwards, the flange tip is the largest z); use z_up=True"
+                "downwards, the flange tip is the largest z); use --wheel-z-up (Python: z_up=True)"
             )
         if y[k_max] > 0.5 * (y[0] + y[-1]):
             raise InvalidInputError(
                 f"{name}: the flange (largest z, at y = {y[k_max] / MM:.4g} mm) is on the +y side; "
-                "this package puts the flange at −y (field side +y): use mirror_y=True"
+                "this package puts the flange at −y (field side +y): use --wheel-mirror (Python: mirror_y=True)"
             )
     else:
         k_min = int(np.argmin(z))
@@ -111,7 +143,7 @@ def check_convention(y: np.ndarray, z: np.ndarray, body: str, name: str) -> None
         if 0 < k_max < y.size - 1 and (k_min in (0, y.size - 1)):
             raise InvalidInputError(
                 f"{name}: the rail's crown is a maximum of z: z seems to point upwards (this "
-                "package: z = depth below the crown, positive downwards); use z_up=True"
+                "package: z = depth below the crown, positive downwards); use --rail-z-up (Python: z_up=True)"
             )
 
 
@@ -148,17 +180,23 @@ def unincline(y: np.ndarray, z: np.ndarray, inclination: float) -> tuple[np.ndar
     return y * c - z * s, y * s + z * c
 
 
-def _rail_cant_check(y: np.ndarray, z: np.ndarray, name: str) -> None:
+def rail_cant_check(y: np.ndarray, z: np.ndarray, name: str) -> None:
+    """Refuse rail points [m] whose top lies more than 2 mm from the head centre (inclined file).
+
+    A 1:40 inclined 60E1 has its top 300 mm/40 = 7.5 mm off the head centre; an un-inclined
+    one 0 mm. Solving an inclined file as un-inclined gives a wrong geometry (contact on the
+    wrong part of the head), so this is an error, not a warning.
+    """
     sides = _head_sides(y, z, GAUGE_DEPTH)
     if sides is None:
         return
     offset = float(y[np.argmin(z)] - 0.5 * (sides[0] + sides[1]))
     if abs(offset) > 2.0 * MM:
-        warnings.warn(
-            f"{name}: the rail's top lies {offset / MM:+.2f} mm from its head centre (14 mm below "
-            "the top): the profile looks inclined; pass inclination=1/40 (or its value) to un-incline it",
-            ProfileConventionWarning,
-            stacklevel=3,
+        raise InvalidInputError(
+            f"{name}: the rail's top lies {offset / MM:+.2f} mm from its head centre (14 mm below the "
+            "top): the file looks inclined; give its inclination with --rail-file-inclination 1/40 (or "
+            "its value; Python: inclination=), or --rail-file-inclination 0 if the rail is not inclined "
+            "(an asymmetric worn head)"
         )
 
 
@@ -169,64 +207,80 @@ def make_profile(
     name: str,
     *,
     smoothing: float = 0.0,
+    curvature_length: float | None = None,
     y_range: tuple[float, float] | None = None,
     inclination: float | None = None,
     check: bool = True,
     warn: bool = True,
+    unit_how: str | None = None,
 ) -> PointProfile:
-    """Points [m] in the package convention → validated :class:`PointProfile`.
+    """Points [m] in the package convention → cleaned, validated :class:`PointProfile`.
 
     Args:
         y, z: points [m], shape (n,).
         body: "wheel" or "rail".
-        smoothing: smoothing length [m] (see :class:`PointProfile`).
+        smoothing: gap smoothing length [m]; curvature_length: curvature fit length [m]
+            or None (automatic); see :class:`PointProfile`.
         y_range: keep only points with y_range[0] <= y <= y_range[1] [m] (after
-            un-inclining and re-referencing), e.g. to drop vertical rail sides.
-        inclination: rail stored inclined by this ratio (1/40): un-incline and re-reference.
-        check: apply :func:`check_convention`.
+            un-inclining and re-referencing).
+        inclination: rail stored inclined by this ratio (1/40): un-incline and re-reference;
+            0: not inclined (skips the inclination check); None: not inclined, checked.
+        check: apply :func:`check_convention` (unit, orientation) and the inclination check.
+        warn: report the clean-up (:mod:`tcontact.geometry.cleanup`) as
+            :class:`ProfileCleanupWarning`, one line per repair.
+        unit_how: how the caller sets the unit, for the unit-check message.
     """
     _check_body(body)
     y = np.asarray(y, dtype=np.float64).ravel()
     z = np.asarray(z, dtype=np.float64).ravel()
-
-    def crop(y, z):
-        if y_range is None or y.shape != z.shape:
-            return y, z
+    if y_range is not None:
         lo, hi = y_range
-        keep = (y >= lo) & (y <= hi)
-        return y[keep], z[keep]
-
-    if inclination is not None:
+        if not lo < hi:
+            raise InvalidInputError(f"{name}: crop range {lo / MM:g}:{hi / MM:g} mm must have start < end")
+        if not inclination and y.shape == z.shape:
+            # In the package frame already: crop first, so that the range can remove parts
+            # the clean-up would otherwise refuse.
+            keep = (y >= lo) & (y <= hi)
+            y, z = y[keep], z[keep]
+    y, z, reports = clean_points(y, z, body, name)
+    if warn:
+        for report in reports:
+            warnings.warn(f"{name}: {report}", ProfileCleanupWarning, stacklevel=3)
+    y, z = validate_points(y, z, name)
+    if inclination:
         if body != "rail":
             raise InvalidInputError(f"{name}: an inclination applies to rail profiles only")
         if not (math.isfinite(inclination) and abs(inclination) < 0.2):
             raise InvalidInputError(f"{name}: inclination {inclination} must be a small ratio such as 1/40")
-        y, z = validate_points(y, z, name)
-        y, z = unincline(y, z, inclination)
-        y, z = validate_points(y, z, name)
+        y, z = validate_points(*unincline(y, z, inclination), name)
         y, z = reference_rail(y, z, name)
-        y, z = validate_points(*crop(y, z), name)
-    else:
-        # Crop first, so that y_range can remove vertical sides that are no function z(y).
-        y, z = validate_points(*crop(y, z), name)
-        if body == "rail" and warn:
-            _rail_cant_check(y, z, name)
+    elif body == "rail" and check and inclination is None:
+        rail_cant_check(y, z, name)
+    if y_range is not None and inclination:
+        keep = (y >= y_range[0]) & (y <= y_range[1])
+        y, z = validate_points(y[keep], z[keep], f"{name} cropped to {y_range[0] / MM:g}:{y_range[1] / MM:g} mm")
     if check:
-        check_convention(y, z, body, name)
-    return PointProfile(y, z, name=name, body=body, smoothing=smoothing, warn=warn)
+        check_convention(y, z, body, name, unit_how)
+    return PointProfile(y, z, name=name, body=body, smoothing=smoothing, curvature_length=curvature_length,
+                        warn=warn)
 
 
 # ---------------------------------------------------------------------------- CSV
 
-_UNIT_IN_HEADER = re.compile(r"^\s*y[_\[\(\s]*(mm|m|um|µm)?[\]\)]?\s*$", re.IGNORECASE)
-_UNITS = {"m": 1.0, "mm": MM, "um": 1e-6, "µm": 1e-6}
+_UNIT_IN_HEADER = re.compile(r"^\s*y[_\[\(\s]*(mm|cm|m|um|µm|inch|in)?[\]\)]?\s*$", re.IGNORECASE)
+#: Length units of CSV values [m per unit].
+LENGTH_UNITS = {"m": 1.0, "cm": 0.01, "mm": MM, "um": 1e-6, "µm": 1e-6, "inch": 0.0254, "in": 0.0254}
+_UNITS = LENGTH_UNITS
+#: Gap smoothing length [m] the CLI and studies apply to profile files unless told otherwise
+#: (see :class:`~tcontact.geometry.profiles.PointProfile`); built-in profiles are never smoothed.
+DEFAULT_SMOOTHING = 1.0 * MM
 
 
 def read_csv(
     path,
     body: str,
     *,
-    unit: str = "mm",
+    unit: str | None = None,
     z_up: bool = False,
     mirror_y: bool = False,
     **kwargs,
@@ -236,18 +290,20 @@ def read_csv(
     Args:
         path: file path.
         body: "wheel" or "rail".
-        unit: length unit of the values when the header does not name one ("mm", "m", "um").
-            A header ``y_mm``/``y_m`` wins; a header unit different from ``unit`` given
-            explicitly is not an error: the header is the file's own statement.
+        unit: length unit of the values (a key of :data:`LENGTH_UNITS`); default: the
+            header's (``y_mm``, ``y_cm``, ``y_m``, ...), else mm. A ``unit`` that contradicts
+            the header is an error.
         z_up: the file's z points upwards (it is negated).
         mirror_y: the file's y points towards the gauge side (it is negated).
         **kwargs: smoothing, y_range, inclination, check, warn (see :func:`make_profile`).
     """
     _check_body(body)
     text = _read_text(path)
-    factor = _UNITS.get(unit.lower() if unit.lower() in _UNITS else unit)
+    factor = _UNITS.get(unit or "mm")
     if factor is None:
-        raise InvalidInputError(f"unit {unit!r} must be one of {', '.join(_UNITS)}")
+        raise InvalidInputError(
+            f"unit {unit!r} must be one of {', '.join(_UNITS)} (--{body}-unit; Python: unit=)"
+        )
     rows = []
     header_seen = False
     for number, raw in enumerate(text.splitlines(), start=1):
@@ -263,7 +319,13 @@ def read_csv(
             first = re.split(r"[\s,;]+", line)[0]
             match = _UNIT_IN_HEADER.match(first)
             if match and match.group(1):
-                factor = _UNITS[match.group(1).lower()]
+                header_unit = match.group(1).lower()
+                if unit is not None and _UNITS[header_unit] != factor:
+                    raise InvalidInputError(
+                        f"{path}: the header {first!r} says {header_unit}, but the unit was given as "
+                        f"{unit} (--{body}-unit); drop the option or fix the header"
+                    )
+                factor = _UNITS[header_unit]
             continue
         if len(values) < 2:
             raise InvalidInputError(f"{path}: line {number} has {len(values)} value(s); y and z are needed")
@@ -282,12 +344,14 @@ def read_csv(
 # ---------------------------------------------------------------------------- SIMPACK
 
 
-def _simpack_blocks(text: str) -> tuple[dict[str, str], list[list[float]]]:
+def _simpack_blocks(text: str, name: str = "SIMPACK file") -> tuple[dict[str, str], list[list[float]]]:
     params: dict[str, str] = {}
     points: list[list[float]] = []
     in_points = False
     block = ""
-    for raw in text.splitlines():
+    begin_line = 0
+    lines = text.splitlines()
+    for number, raw in enumerate(lines, start=1):
         line = raw.split("!", 1)[0].strip() if not in_points else raw.strip()
         if in_points:
             if line.startswith("!") or not line:
@@ -297,13 +361,14 @@ def _simpack_blocks(text: str) -> tuple[dict[str, str], list[list[float]]]:
                 continue
             values = _number_row(line.split("!", 1)[0])
             if values is None or len(values) < 2:
-                raise InvalidInputError(f"SIMPACK point line is not numeric: {raw!r}")
+                raise InvalidInputError(f"{name}: line {number}: SIMPACK point line is not numeric: {raw!r}")
             points.append(values[:2])
             continue
         if not line:
             continue
         if line.lower().startswith("point.begin"):
             in_points = True
+            begin_line = number
             continue
         lower = line.lower()
         if lower.endswith(".begin"):
@@ -316,21 +381,28 @@ def _simpack_blocks(text: str) -> tuple[dict[str, str], list[list[float]]]:
             # Keys are stored with their block prefix ("header.type" vs "spline.type").
             key, value = line.split("=", 1)
             params[block + key.strip().lower()] = value.strip().strip("'\"")
+    if in_points:
+        raise InvalidInputError(
+            f"{name}: line {len(lines)}: the file ends inside the point block opened at line {begin_line} "
+            "(no point.end): it is truncated; use the complete file"
+        )
     return params, points
 
 
-def read_simpack(path, body: str | None = None, **kwargs) -> PointProfile:
+def read_simpack(path, body: str | None = None, *, z_up: bool = False, mirror_y: bool = False,
+                 **kwargs) -> PointProfile:
     """Read a SIMPACK ``.prw`` (wheel) or ``.prr`` (rail) profile, applying its processing steps.
 
     Args:
         path: file path.
         body: "wheel"/"rail"; default from ``header.type`` (1 wheel, 0 rail) or the extension.
+        z_up, mirror_y: negate z / y after the file's own processing steps.
         **kwargs: smoothing, y_range, inclination (e.g. 1/40 for a rail stored inclined),
             check, warn (see :func:`make_profile`).
     """
     text = _read_text(path)
-    params, points = _simpack_blocks(text)
     name = Path(path).name
+    params, points = _simpack_blocks(text, name)
     file_type = params.get("header.type")
     file_body = {"0": "rail", "1": "wheel"}.get(file_type or "")
     if file_body is None:
@@ -382,7 +454,12 @@ def read_simpack(path, body: str | None = None, **kwargs) -> PointProfile:
         z = -z
     if int(number("inversion", 0)):
         y, z = y[::-1], z[::-1]
-    return make_profile(y, z, body, name, **kwargs)
+    if mirror_y:
+        y = -y
+    if z_up:
+        z = -z
+    how = f"the file's units.len.f (now {length_factor:g} per m)"
+    return make_profile(y, z, body, name, unit_how=how, **kwargs)
 
 
 # ---------------------------------------------------------------------------- MiniProf
@@ -404,14 +481,22 @@ def read_miniprof(path, body: str, *, mirror_y: bool = True, z_up: bool = False,
     name = Path(path).name
     columns = ["X", "Y"]
     rows = []
+    declared = None
+    last = 0
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip().lstrip('"').strip()
         if not line:
             continue
+        last = number
         if "=" in line and not rows:
             key, value = line.split("=", 1)
             if key.strip().lower() == "columndef":
                 columns = [c.strip().upper() for c in value.split(",")]
+            if key.strip().lower() == "xypoints" and value.strip():
+                try:
+                    declared = int(value.strip())
+                except ValueError as exc:
+                    raise InvalidInputError(f"{name}: line {number}: XYPoints={value.strip()!r} is not a count") from exc
             continue
         values = _number_row(line)
         if values is None:
@@ -422,13 +507,19 @@ def read_miniprof(path, body: str, *, mirror_y: bool = True, z_up: bool = False,
     ix, iy = columns.index("X"), columns.index("Y")
     if not rows:
         raise InvalidInputError(f"{name}: no data rows")
+    if declared is not None and len(rows) != declared:
+        raise InvalidInputError(
+            f"{name}: line {last}: the header declares XYPoints={declared} but the file has {len(rows)} "
+            "data rows: it is truncated or edited; use the complete file (or correct XYPoints)"
+        )
     width = min(len(r) for r in rows)
     if width <= max(ix, iy):
         raise InvalidInputError(f"{name}: rows have {width} values, ColumnDef {columns} needs more")
     data = np.asarray([r[: max(ix, iy) + 1] for r in rows]) * MM  # MiniProf stores mm
     y = -data[:, ix] if mirror_y else data[:, ix]
     z = -data[:, iy] if z_up else data[:, iy]
-    return make_profile(y, z, body, name, **kwargs)
+    how = "nothing: MiniProf files are in mm (a damaged file or another unit? check it)"
+    return make_profile(y, z, body, name, unit_how=how, **kwargs)
 
 
 # ---------------------------------------------------------------------------- dispatch
