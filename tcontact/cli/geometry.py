@@ -17,6 +17,7 @@ from ..errors import InvalidInputError
 from ..results import RESULT_COLUMNS
 from ..units import parse_length, parse_ratio
 from .common import format_table, print_json
+from .profile_options import add_profile_arguments, profiles_from_args
 
 COLUMNS = [
     ("shift_mm", "shift [mm]", "+.2f"),
@@ -43,11 +44,7 @@ def add_wheel_rail_arguments(p: argparse.ArgumentParser, *, shift_help: str) -> 
     p.add_argument("--inclination", default="1/40", help="rail inclination (default 1/40)")
     p.add_argument("--roll", default="0", help="wheel roll angle in rad, + lifts the field side (default 0)")
     p.add_argument("--gauge", default="1435", help="track gauge at 14 mm below the top (default 1435 mm)")
-    p.add_argument(
-        "--rail-file-inclination",
-        default=None,
-        help="a rail file stored inclined (e.g. 1/40 for CONTACT's MBench .prr): un-incline it on reading",
-    )
+    add_profile_arguments(p)
 
 
 def allow_negative_ranges(p: argparse.ArgumentParser) -> None:
@@ -61,17 +58,8 @@ def allow_negative_ranges(p: argparse.ArgumentParser) -> None:
 
 
 def profiles_from(args: argparse.Namespace):
-    """(wheel, rail) profiles from --wheel/--rail."""
-    from ..geometry.readers import load_profile
-
-    if not args.wheel or not args.rail:
-        raise InvalidInputError("give both --wheel and --rail (e.g. --wheel s1002 --rail uic60)")
-    wheel = load_profile(args.wheel, "wheel")
-    rail_options = {}
-    if args.rail_file_inclination:
-        rail_options["inclination"] = parse_ratio(args.rail_file_inclination)
-    rail = load_profile(args.rail, "rail", **rail_options)
-    return wheel, rail
+    """(wheel, rail) profiles from --wheel/--rail and their profile-file options."""
+    return profiles_from_args(args)
 
 
 def installation_from(args: argparse.Namespace, shift: float = 0.0):

@@ -17,6 +17,7 @@ import argparse
 import sys
 
 from ..errors import InvalidInputError
+from .profile_options import add_profile_arguments, profile_overrides
 
 EXIT_CASES_FAILED = 5
 EXIT_INTERRUPTED = 130
@@ -42,6 +43,7 @@ def add_parser(subparsers) -> None:
     g.add_argument("--rx", help="quadratic gap: relative radii along x, e.g. 300:600:100 (mm)")
     g.add_argument("--ry", help="quadratic gap: relative radii along y (mm)")
     g.add_argument("--name", help="study name (plot titles)")
+    add_profile_arguments(p)
     s = p.add_argument_group("settings")
     s.add_argument("--inclination", help="rail inclination, e.g. 1/40")
     s.add_argument("--young", help="Young's modulus of both bodies (default 2.1e5 MPa)")
@@ -78,6 +80,7 @@ def overrides_from(args: argparse.Namespace) -> dict:
         out["name"] = args.name
     if args.inclination is not None:
         out["installation"] = {"inclination": args.inclination}
+    out.update(profile_overrides(args))  # [wheel_profile] / [rail_profile]
     material = {"young": args.young, "poisson": args.poisson}
     out["material"] = {k: v for k, v in material.items() if v is not None}
     grid = {"cells": args.cells, "cell": args.cell, "tolerance": args.tol, "max_iterations": args.max_iter}

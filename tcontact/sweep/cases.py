@@ -100,6 +100,8 @@ class Case:
             (e.g. ("inclination", 0.025), ("wheel_radius", 0.46)); empty = the standard one.
         material: material of both bodies.
         grid: grid-solver settings (used by the grid method only).
+        profile_options: ((body, option pairs), ...): how profile files are read (see
+            :class:`tcontact.geometry.options.ProfileOptions`); empty = the defaults.
     """
 
     method: str
@@ -112,6 +114,7 @@ class Case:
     installation: tuple[tuple[str, float | str], ...] = ()
     material: Material = STEEL
     grid: GridSpec = field(default_factory=GridSpec)
+    profile_options: tuple = ()
 
     def __post_init__(self) -> None:
         require_finite_positive("load", self.load, "N")
@@ -151,6 +154,8 @@ class Case:
         if self.method not in GRID_METHODS:
             d.pop("grid")
         d["installation"] = [list(p) for p in self.installation]
+        if not self.profile_options:
+            d.pop("profile_options")  # cases stored before profile options keep their ids
         for key in ("wheel", "rail"):
             d[f"{key}_digest"] = _profile_digest(d[key])
         return d

@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InvalidInputError
+from ..geometry.options import options_from_mapping
 from ..materials import Material
 from ..units import parse_force, parse_length, parse_ratio, parse_stress
 from .cases import Case, GridSpec
@@ -53,7 +54,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 SWEEP_KEYS = ("method", "load", "shift", "rx", "ry", "wheel", "rail")
-SECTIONS = ("name", "sweep", "installation", "material", "grid", "output")
+SECTIONS = ("name", "sweep", "installation", "material", "grid", "output", "wheel_profile", "rail_profile")
 MATERIAL_KEYS = ("young", "poisson")
 GRID_KEYS = ("cells", "cell", "tolerance", "max_iterations", "margin")
 OUTPUT_KEYS = ("csv", "plots")
@@ -104,6 +105,8 @@ class Study:
         installation: sorted (name, SI value) pairs (fields of tcontact.geometry.Installation).
         material: material of both bodies.
         grid: grid-solver settings.
+        profile_options: ((body, option pairs), ...) from [wheel_profile] / [rail_profile]
+            (see :class:`tcontact.geometry.options.ProfileOptions`).
         csv: also write results.csv.
         plots: write PNG plots.
     """
@@ -119,6 +122,7 @@ class Study:
     installation: tuple[tuple[str, float], ...] = ()
     material: Material = field(default_factory=Material)
     grid: GridSpec = field(default_factory=GridSpec)
+    profile_options: tuple = ()
     csv: bool = False
     plots: bool = True
 
@@ -137,7 +141,8 @@ class Study:
             for wheel, rail, load, method, shift in itertools.product(
                 self.wheels, self.rails, self.loads, self.methods, self.shifts
             ):
-                out.append(Case(method=method, load=load, wheel=wheel, rail=rail, shift=shift, **common))
+                out.append(Case(method=method, load=load, wheel=wheel, rail=rail, shift=shift,
+                                profile_options=self.profile_options, **common))
         return out
 
     def swept(self) -> dict[str, tuple]:
@@ -169,6 +174,7 @@ class Study:
                 "rail": list(self.rails),
             },
             "installation_SI": dict(self.installation),
+            "profile_options_SI": {body: dict(pairs) for body, pairs in self.profile_options},
             "material": {"young_MPa": self.material.young_modulus / 1e6, "poisson": self.material.poisson_ratio},
             "grid": {
                 "cells": self.grid.cells,
@@ -358,6 +364,13 @@ def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
         margin=_float(grid.get("margin", 1.25), "[grid] margin"),
     )
 
+    profile_options = tuple(
+        (body, options_from_mapping(data[f"{body}_profile"], body, f"[{body}_profile]").pairs())
+        for body in ("rail", "wheel") if data.get(f"{body}_profile")
+    )
+    if quadratic and profile_options:
+        raise InvalidInputError("[wheel_profile] / [rail_profile] apply to wheel/rail studies, not to a quadratic gap")
+
     output = data.get("output", {})
     _check_keys(output, OUTPUT_KEYS, "[output]")
     return Study(
@@ -367,6 +380,7 @@ def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
         installation=tuple(sorted(installation)),
         material=material,
         grid=spec,
+        profile_options=tuple(p for p in profile_options if p[1]),
         csv=_bool(output.get("csv", False), "[output] csv"),
         plots=_bool(output.get("plots", True), "[output] plots"),
         **kwargs,

@@ -15,11 +15,12 @@ MM = 1e-3
 
 
 @functools.lru_cache(maxsize=32)
-def _profile(spec: str, body: str, digest: str | None):
-    """The profile named ``spec`` (built-in name or file); ``digest`` keys edited files apart."""
-    from ..geometry.readers import load_profile
+def _profile(spec: str, body: str, digest: str | None, options: tuple = ()):
+    """The profile named ``spec`` (built-in name or file) read with ``options`` (option pairs);
+    ``digest`` keys edited files apart."""
+    from ..geometry.options import ProfileOptions
 
-    return load_profile(spec, body)
+    return ProfileOptions.from_pairs(options).load(spec, body)
 
 
 def installation_of(case):
@@ -35,8 +36,9 @@ def solve_case(case) -> list:
     from ..materials import combined_modulus
     from .cases import _profile_digest
 
-    wheel = _profile(case.wheel, "wheel", _profile_digest(case.wheel))
-    rail = _profile(case.rail, "rail", _profile_digest(case.rail))
+    options = dict(case.profile_options)
+    wheel = _profile(case.wheel, "wheel", _profile_digest(case.wheel), options.get("wheel", ()))
+    rail = _profile(case.rail, "rail", _profile_digest(case.rail), options.get("rail", ()))
     method = case.method
     kwargs = {"settings": case.grid.settings()} if method == "grid" else {}
     result = solve_wheel_rail(
