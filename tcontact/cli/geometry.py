@@ -136,6 +136,7 @@ SOLVE_COLUMNS = [
     ("contact_angle_deg", "γ [°]", ".2f"),
     ("normal_force_N", "N [N]", ".6g"),
     *RESULT_COLUMNS[1:],
+    ("curvature_trusted", "radii ok", ""),
 ]
 
 

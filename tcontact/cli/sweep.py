@@ -142,6 +142,7 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     print(f"results: {report.out_dir / 'results.parquet'}", file=sys.stderr)
+    _print_curvature_flags(report.out_dir / "results.parquet")
     if report.interrupted:
         print("interrupted: run the same command again to compute the missing cases", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -149,6 +150,30 @@ def run(args: argparse.Namespace) -> int:
         print("some cases were lost to worker failures: run the same command again", file=sys.stderr)
         return EXIT_CASES_FAILED
     return EXIT_CASES_FAILED if report.failed else 0
+
+
+def _print_curvature_flags(path) -> None:
+    """Say on stderr how many rows rest on a curvature flagged as not trustworthy."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    if not path.is_file():
+        return
+    from ..geometry.trust import CURVATURE_METHODS
+
+    table = pq.read_table(path, columns=["method", "curvature_trusted"])
+    bad = pc.and_(pc.equal(table["curvature_trusted"], False),
+                  pc.is_in(table["method"], value_set=pa.array(sorted(CURVATURE_METHODS))))
+    methods = sorted(set(pc.filter(table["method"], bad).to_pylist()))
+    flagged = len(pc.filter(table["method"], bad))
+    if flagged:
+        print(
+            f"FLAGGED: {flagged} row(s) ({', '.join(methods)}) rest on a profile curvature that is not "
+            "trustworthy (curvature_trusted = false; the warnings column says where); the grid and "
+            "strip rows use the gap itself",
+            file=sys.stderr,
+        )
 
 
 def _recording(args: argparse.Namespace):

@@ -43,6 +43,7 @@ from ..results import ContactResult
 from .installation import Installation
 from .profiles import MM, Profile
 from .search import ContactPoint, ContactSearch, contact_search
+from .trust import warn_untrusted_curvature
 
 #: Sampling step of the profiles along their own y when building a gap table [m].
 TABLE_STEP = 2e-6
@@ -463,6 +464,7 @@ class WheelRailResult:
                 rolling_radius_mm=p.point.rolling_radius / MM,
                 clearance_mm=p.point.clearance / MM,
                 points=len(p.points),
+                curvature_trusted=p.point.curvature_trusted,
             )
             rows.append(row)
         rows.append(
@@ -526,6 +528,7 @@ def solve_wheel_rail(
     weights = _weights(patches, load_component)
     approach_h = _hertz_common_approach(patches, load, e_star, weights)
     active = [(p, w) for p, w in zip(patches, weights) if p.normal_approach(approach_h) > 0.0]
+    warn_untrusted_curvature(method, wheel, rail, [p.point for p, _ in active])
     grid_options = dict(options)
     if settings is not None:
         grid_options["settings"] = settings

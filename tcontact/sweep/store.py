@@ -66,6 +66,7 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("rolling_radius_mm", "float64"),
     ("rx_patch_mm", "float64"),
     ("ry_patch_mm", "float64"),
+    ("curvature_trusted", "bool_"),
     ("vertical_force_N", "float64"),
     ("lateral_force_N", "float64"),
     ("approach_vertical_mm", "float64"),

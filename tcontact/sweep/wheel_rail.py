@@ -70,6 +70,7 @@ def solve_case(case) -> list:
                     "rolling_radius_mm": point.rolling_radius / MM,
                     "rx_patch_mm": 0.5 / a / MM if a > 0 else None,
                     "ry_patch_mm": 0.5 / b / MM if b > 0 else None,
+                    "curvature_trusted": bool(point.curvature_trusted),
                 },
             )
         )
