@@ -19,7 +19,7 @@ from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, Not
 EXIT_OK, EXIT_USAGE, EXIT_INVALID, EXIT_NOT_CONVERGED = 0, 2, 3, 4
 
 #: Subcommand modules, in the order they appear in ``tcontact --help``.
-SUBCOMMANDS = ["hertz", "solve", "demo", "view", "sweep", "geometry", "compare"]
+SUBCOMMANDS = ["hertz", "solve", "demo", "view", "sweep", "geometry", "profiles", "compare"]
 
 
 def build_parser() -> argparse.ArgumentParser:

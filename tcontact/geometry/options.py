@@ -4,9 +4,10 @@
 ``[wheel_profile]`` / ``[rail_profile]`` tables set, in SI. It turns a profile spec (a
 built-in name or a file path) into a :class:`~tcontact.geometry.profiles.Profile`.
 
-Defaults for files: gap smoothing :data:`~tcontact.geometry.readers.DEFAULT_SMOOTHING`
-(1 mm: removes µm measurement noise from the gap without rounding a 13 mm gauge corner
-by more than ~1.4 µm), automatic curvature fit length, no crop, the format's own
+Defaults for files: gap smoothing "auto" (:data:`~tcontact.geometry.readers.DEFAULT_SMOOTHING`
+= 1 mm where the points scatter by more than 0.1 µm, else none: removes µm measurement
+noise from the gap and its spurious contact points, leaves tabulated exact shapes exact),
+automatic curvature fit length, no crop, the format's own
 orientation and unit, a rail not inclined (checked). Built-in profiles are exact: they are
 never smoothed, and any option given for one is an error.
 """
@@ -19,7 +20,7 @@ from pathlib import Path
 from ..errors import InvalidInputError
 from ..units import parse_length, parse_ratio
 from .profiles import BUILTIN_NAMES, Profile
-from .readers import DEFAULT_SMOOTHING, LENGTH_UNITS, load_profile
+from .readers import LENGTH_UNITS, load_profile
 
 MM = 1e-3
 
@@ -40,7 +41,7 @@ class ProfileOptions:
     """Reader options for one body's profile file (SI; None = the default).
 
     Attributes:
-        smoothing: gap smoothing length [m] (None: :data:`DEFAULT_SMOOTHING` for files).
+        smoothing: gap smoothing length [m] (None: "auto", see the module docstring).
         curvature_length: curvature fit length [m] (None: automatic from the point noise).
         crop: (y_lo, y_hi) [m] to keep, in the package frame after un-inclining.
         z_up: the file's z points upwards.
@@ -72,7 +73,7 @@ class ProfileOptions:
     def reader_kwargs(self, spec: str, body: str) -> dict:
         """Keyword arguments of the file reader for ``spec`` (see :func:`load_profile`)."""
         suffix = Path(spec).suffix.lower()
-        kwargs: dict = {"smoothing": DEFAULT_SMOOTHING if self.smoothing is None else self.smoothing}
+        kwargs: dict = {"smoothing": "auto" if self.smoothing is None else self.smoothing}
         if self.curvature_length is not None:
             kwargs["curvature_length"] = self.curvature_length
         if self.crop is not None:

@@ -48,6 +48,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from .cleanup import clean_points
+from .curvature import point_noise
 from .profiles import BODIES, BUILTIN_NAMES, MM, PointProfile, Profile, builtin, validate_points
 
 GAUGE_DEPTH = 14.0 * MM
@@ -206,7 +207,7 @@ def make_profile(
     body: str,
     name: str,
     *,
-    smoothing: float = 0.0,
+    smoothing: float | str = 0.0,
     curvature_length: float | None = None,
     y_range: tuple[float, float] | None = None,
     inclination: float | None = None,
@@ -219,8 +220,10 @@ def make_profile(
     Args:
         y, z: points [m], shape (n,).
         body: "wheel" or "rail".
-        smoothing: gap smoothing length [m]; curvature_length: curvature fit length [m]
-            or None (automatic); see :class:`PointProfile`.
+        smoothing: gap smoothing length [m], or "auto": :data:`DEFAULT_SMOOTHING` where the
+            estimated point noise exceeds :data:`NOISE_FOR_SMOOTHING`, else 0;
+            curvature_length: curvature fit length [m] or None (automatic); see
+            :class:`PointProfile`.
         y_range: keep only points with y_range[0] <= y <= y_range[1] [m] (after
             un-inclining and re-referencing).
         inclination: rail stored inclined by this ratio (1/40): un-incline and re-reference;
@@ -261,6 +264,8 @@ def make_profile(
         y, z = validate_points(y[keep], z[keep], f"{name} cropped to {y_range[0] / MM:g}:{y_range[1] / MM:g} mm")
     if check:
         check_convention(y, z, body, name, unit_how)
+    if smoothing == "auto":
+        smoothing = DEFAULT_SMOOTHING if point_noise(y, z) > NOISE_FOR_SMOOTHING else 0.0
     return PointProfile(y, z, name=name, body=body, smoothing=smoothing, curvature_length=curvature_length,
                         warn=warn)
 
@@ -271,9 +276,14 @@ _UNIT_IN_HEADER = re.compile(r"^\s*y[_\[\(\s]*(mm|cm|m|um|µm|inch|in)?[\]\)]?\s
 #: Length units of CSV values [m per unit].
 LENGTH_UNITS = {"m": 1.0, "cm": 0.01, "mm": MM, "um": 1e-6, "µm": 1e-6, "inch": 0.0254, "in": 0.0254}
 _UNITS = LENGTH_UNITS
-#: Gap smoothing length [m] the CLI and studies apply to profile files unless told otherwise
-#: (see :class:`~tcontact.geometry.profiles.PointProfile`); built-in profiles are never smoothed.
+#: Gap smoothing length [m] that ``smoothing="auto"`` (the CLI's and studies' default for
+#: profile files) applies to points that scatter by more than :data:`NOISE_FOR_SMOOTHING`;
+#: cleaner points (a tabulated exact shape) are not smoothed. With 3 µm noise on 0.1 mm
+#: points of a worn S1002/60E1 pair it keeps the grid's contact area within 3 % and p_max
+#: within 6 % of the noise-free shapes (tests/test_worn_profiles.py); built-in profiles are
+#: never smoothed.
 DEFAULT_SMOOTHING = 1.0 * MM
+NOISE_FOR_SMOOTHING = 0.1e-6
 
 
 def read_csv(
