@@ -88,8 +88,9 @@ def test_formats_give_identical_results(tmp_path):
         np.testing.assert_allclose(w.z(y), pairs[0][0].z(y), rtol=1e-12, atol=1e-15)
         yr = y[np.abs(y) < 36 * MM]
         np.testing.assert_allclose(r.curvature(yr), pairs[0][1].curvature(yr), rtol=1e-9, atol=1e-9)
-    # Hertz to rounding; grid to its iteration tolerance (1e-8 on the pressure change).
-    for method, rel in (("hertz", 1e-9), ("grid", 1e-6)):
+    # To 1e-6: the contact point is located to 1e-11 m (bounded minimisation), the grid
+    # iterates to 1e-8 on the pressure change.
+    for method, rel in (("hertz", 1e-6), ("grid", 1e-6)):
         results = [_solve(w, r, -2, method)[0].results[0].summary for w, r in pairs]
         for other in results[1:]:
             assert other.p_max == pytest.approx(results[0].p_max, rel=rel)
