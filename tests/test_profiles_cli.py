@@ -1,0 +1,82 @@
+"""Profile options on the command line, the study tables, and ``tcontact profiles``."""
+
+import warnings
+
+import pytest
+from worn_profiles import worn_points, write_csv, write_miniprof
+
+from tcontact.cli import main
+from tcontact.sweep.study import study_from_mapping
+
+MM = 1e-3
+
+
+@pytest.fixture(scope="module")
+def worn(tmp_path_factory):
+    d = tmp_path_factory.mktemp("worn_cli")
+    write_miniprof(d / "worn.whl", *worn_points("wheel", 3e-6, seed=1))
+    write_csv(d / "rail.csv", *worn_points("rail", 3e-6, seed=2))
+    return d
+
+
+def test_builtin_refuses_reader_options(capsys):
+    assert main(["geometry", "--wheel", "s1002", "--rail", "uic60", "--wheel-smoothing", "1"]) == 3
+    assert "--wheel-smoothing: the built-in profile 's1002' is exact" in capsys.readouterr().err
+
+
+def test_unit_option_on_a_miniprof_file_is_refused(worn, capsys):
+    assert main(["geometry", "--wheel", str(worn / "worn.whl"), "--rail", "uic60", "--wheel-unit", "cm"]) == 3
+    assert "--wheel-unit applies to CSV files only" in capsys.readouterr().err
+
+
+def test_inclined_rail_file_needs_its_inclination(capsys):
+    from pathlib import Path
+
+    prr = str(Path(__file__).parent / "data" / "MBench_UIC60_v3.prr")
+    assert main(["geometry", "--wheel", "s1002", "--rail", prr]) == 3
+    assert "--rail-file-inclination 1/40" in capsys.readouterr().err
+    assert main(["geometry", "--wheel", "s1002", "--rail", prr, "--rail-file-inclination", "1/40"]) == 0
+
+
+def test_solve_flags_hertz_on_untrusted_curvature(worn, capsys):
+    args = ["solve", "--wheel", str(worn / "worn.whl"), "--rail", str(worn / "rail.csv"), "--shift", "2",
+            "--load", "80kN", "--method", "hertz"]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "radii ok" in out and "False" in out
+    messages = [str(w.message) for w in caught]
+    assert any("hertz: contact point 0" in m and "not trustworthy" in m and "--wheel-curvature-length" in m
+               for m in messages)
+
+
+def test_profiles_command_on_a_measured_pair(worn, tmp_path, capsys):
+    png, rrd = tmp_path / "pair.png", tmp_path / "pair.rrd"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        code = main(["profiles", "--wheel", str(worn / "worn.whl"), "--rail", str(worn / "rail.csv"),
+                     "--shift=-3:3:1", "--png", str(png), "--rrd", str(rrd)])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "worn.whl: 1296 points, noise 3 µm, smoothing 1 mm" in out
+    assert "equivalent conicity at 3 mm:" in out and "Δr(y) [mm]" in out
+    assert png.stat().st_size > 10_000 and rrd.stat().st_size > 1_000
+
+
+def test_profiles_command_refuses_conicity_without_the_range(capsys):
+    assert main(["profiles", "--wheel", "s1002", "--rail", "uic60", "--shift", "0,1"]) == 0
+    assert "equivalent conicity: needs Δr over ±3 mm" in capsys.readouterr().out
+
+
+def test_study_profile_tables(tmp_path):
+    base = {"sweep": {"shift": "0", "load": "80kN", "wheel": "worn.whl", "rail": "rail.csv"}}
+    study = study_from_mapping({**base, "wheel_profile": {"smoothing": "0.5", "crop": "-60:55"},
+                                "rail_profile": {"file_inclination": "0"}}, tmp_path)
+    options = dict(study.cases()[0].profile_options)
+    assert dict(options["wheel"]) == {"smoothing": 0.5 * MM, "crop": (-60 * MM, 55 * MM)}
+    assert dict(options["rail"]) == {"file_inclination": 0.0}
+    with pytest.raises(Exception, match=r"\[wheel_profile\]: unknown key\(s\) smooth"):
+        study_from_mapping({**base, "wheel_profile": {"smooth": 1}}, tmp_path)
+    with pytest.raises(Exception, match=r"\[wheel_profile\] file_inclination: applies to rail profiles only"):
+        study_from_mapping({**base, "wheel_profile": {"file_inclination": "1/40"}}, tmp_path)
