@@ -67,3 +67,14 @@ def write_simpack(path, y, z, body: str) -> None:
     lines += [f"    {a / MM:.6f} {b / MM:.6f}" for a, b in zip(y, z)]
     lines += ["  point.end", "spline.end"]
     path.write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":  # write the README's measured-format example pair
+    import sys
+    from pathlib import Path
+
+    out = Path(sys.argv[1] if len(sys.argv) > 1 else "docs/data")
+    out.mkdir(parents=True, exist_ok=True)
+    write_miniprof(out / "worn_s1002.whl", *worn_points("wheel", 3e-6, seed=1))
+    write_miniprof(out / "worn_60e1.ban", *worn_points("rail", 3e-6, seed=2))
+    print(f"wrote {out / 'worn_s1002.whl'} and {out / 'worn_60e1.ban'}")
