@@ -80,3 +80,28 @@ def test_study_profile_tables(tmp_path):
         study_from_mapping({**base, "wheel_profile": {"smooth": 1}}, tmp_path)
     with pytest.raises(Exception, match=r"\[wheel_profile\] file_inclination: applies to rail profiles only"):
         study_from_mapping({**base, "wheel_profile": {"file_inclination": "1/40"}}, tmp_path)
+
+
+def test_separate_wheel_and_rail_materials(capsys):
+    import json
+
+    from tcontact.materials import Material, combined_modulus
+
+    # Halving the rail's E: 1/E* = (1 − ν²)(1/E + 2/E), so E* falls to 2/3 and the Hertz
+    # p_max ∝ E*^(2/3) (Hertz, fixed load and radii) by the factor (2/3)^(2/3).
+    base = ["hertz", "--rx", "300", "--ry", "300", "--load", "100kN", "--json"]
+    assert main(base) == 0
+    p_same = json.loads(capsys.readouterr().out.splitlines()[0])["p_max_MPa"]
+    assert main(base + ["--rail-young", "1.05e5"]) == 0
+    p_soft = json.loads(capsys.readouterr().out.splitlines()[0])["p_max_MPa"]
+    assert p_soft / p_same == pytest.approx((2 / 3) ** (2 / 3), rel=1e-9)
+    assert main(base + ["--wheel-poisson", "x"]) == 3
+    assert "--wheel-poisson 'x' is not a number" in capsys.readouterr().err
+    # In a study: [material] rail_young / rail_poisson.
+    study = study_from_mapping({"sweep": {"rx": "300", "ry": "300", "load": "100kN"},
+                                "material": {"young": "2.1e5", "rail_young": "1.05e5", "rail_poisson": 0.3}})
+    case = study.cases()[0]
+    expected = combined_modulus(Material(2.1e11, 0.277), Material(1.05e11, 0.3))
+    assert case.e_star == pytest.approx(expected, rel=1e-12)
+    same = study_from_mapping({"sweep": {"rx": "300", "ry": "300", "load": "100kN"}}).cases()[0]
+    assert same.rail_material is None and "rail_material" not in same.inputs()

@@ -22,16 +22,37 @@ def si(text: str, kind: str) -> float:
 def add_material_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--young", default="2.1e5MPa", help="Young's modulus of both bodies (default 2.1e5 MPa)")
     p.add_argument("--poisson", default="0.277", help="Poisson's ratio of both bodies (default 0.277)")
+    for body in ("wheel", "rail"):
+        p.add_argument(f"--{body}-young", default=None, help=f"Young's modulus of the {body} (body 1 / 2; default --young)")
+        p.add_argument(f"--{body}-poisson", default=None, help=f"Poisson's ratio of the {body} (default --poisson)")
+
+
+def _poisson(text: str, option: str) -> float:
+    try:
+        return float(text)
+    except ValueError as exc:
+        raise InvalidInputError(f"{option} {text!r} is not a number") from exc
+
+
+def materials_from(args: argparse.Namespace) -> tuple[Material, Material]:
+    """(wheel, rail) materials from --young/--poisson and the per-body --wheel-*/--rail-* options.
+
+    For a quadratic gap the wheel is body 1 and the rail body 2.
+    """
+    out = []
+    for body in ("wheel", "rail"):
+        young = getattr(args, f"{body}_young", None)
+        poisson = getattr(args, f"{body}_poisson", None)
+        option_e = f"--{body}-young" if young is not None else "--young"
+        option_nu = f"--{body}-poisson" if poisson is not None else "--poisson"
+        out.append(Material(young_modulus=parse_stress(young if young is not None else args.young, option_e),
+                            poisson_ratio=_poisson(poisson if poisson is not None else args.poisson, option_nu)))
+    return out[0], out[1]
 
 
 def contact_modulus(args: argparse.Namespace) -> float:
-    """E* [Pa] from --young and --poisson (same material for both bodies)."""
-    try:
-        nu = float(args.poisson)
-    except ValueError as exc:
-        raise InvalidInputError(f"--poisson {args.poisson!r} is not a number") from exc
-    material = Material(young_modulus=si(args.young, "stress"), poisson_ratio=nu)
-    return combined_modulus(material, material)
+    """E* [Pa] from the wheel and rail materials (:func:`materials_from`)."""
+    return combined_modulus(*materials_from(args))
 
 
 def print_json(obj) -> None:

@@ -48,6 +48,9 @@ def add_parser(subparsers) -> None:
     s.add_argument("--inclination", help="rail inclination, e.g. 1/40")
     s.add_argument("--young", help="Young's modulus of both bodies (default 2.1e5 MPa)")
     s.add_argument("--poisson", help="Poisson's ratio of both bodies (default 0.277)")
+    for body in ("wheel", "rail"):
+        s.add_argument(f"--{body}-young", help=f"Young's modulus of the {body} (default --young)")
+        s.add_argument(f"--{body}-poisson", help=f"Poisson's ratio of the {body} (default --poisson)")
     s.add_argument("--cells", help="grid cells along the longer side of the window")
     s.add_argument("--cell", help="grid cell size, e.g. 0.1mm")
     s.add_argument("--tol", help="grid stopping tolerance (default 1e-8)")
@@ -81,7 +84,8 @@ def overrides_from(args: argparse.Namespace) -> dict:
     if args.inclination is not None:
         out["installation"] = {"inclination": args.inclination}
     out.update(profile_overrides(args))  # [wheel_profile] / [rail_profile]
-    material = {"young": args.young, "poisson": args.poisson}
+    material = {"young": args.young, "poisson": args.poisson, "wheel_young": args.wheel_young,
+                "wheel_poisson": args.wheel_poisson, "rail_young": args.rail_young, "rail_poisson": args.rail_poisson}
     out["material"] = {k: v for k, v in material.items() if v is not None}
     grid = {"cells": args.cells, "cell": args.cell, "tolerance": args.tol, "max_iterations": args.max_iter}
     out["grid"] = {k: v for k, v in grid.items() if v is not None}

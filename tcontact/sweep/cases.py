@@ -98,10 +98,11 @@ class Case:
         shift: lateral shift of the wheel [m] (positive towards the field side).
         installation: installation settings as sorted (name, value) pairs, SI values
             (e.g. ("inclination", 0.025), ("wheel_radius", 0.46)); empty = the standard one.
-        material: material of both bodies.
+        material: material of both bodies (of the wheel / body 1 if rail_material is set).
         grid: grid-solver settings (used by the grid method only).
         profile_options: ((body, option pairs), ...): how profile files are read (see
             :class:`tcontact.geometry.options.ProfileOptions`); empty = the defaults.
+        rail_material: material of the rail / body 2 when it differs from ``material``.
     """
 
     method: str
@@ -115,6 +116,12 @@ class Case:
     material: Material = STEEL
     grid: GridSpec = field(default_factory=GridSpec)
     profile_options: tuple = ()
+    rail_material: Material | None = None
+
+    @property
+    def e_star(self) -> float:
+        """Contact modulus E* [Pa] of the wheel (body 1) and rail (body 2) materials."""
+        return combined_modulus(self.material, self.rail_material or self.material)
 
     def __post_init__(self) -> None:
         require_finite_positive("load", self.load, "N")
@@ -154,8 +161,9 @@ class Case:
         if self.method not in GRID_METHODS:
             d.pop("grid")
         d["installation"] = [list(p) for p in self.installation]
-        if not self.profile_options:
-            d.pop("profile_options")  # cases stored before profile options keep their ids
+        for key in ("profile_options", "rail_material"):
+            if not d[key]:
+                d.pop(key)  # cases stored before these options keep their ids
         for key in ("wheel", "rail"):
             d[f"{key}_digest"] = _profile_digest(d[key])
         return d
@@ -207,6 +215,8 @@ def input_columns(case: Case) -> dict:
         "installation": json.dumps(dict(case.installation), sort_keys=True),
         "young_MPa": case.material.young_modulus / 1e6,
         "poisson": case.material.poisson_ratio,
+        "rail_young_MPa": None if case.rail_material is None else case.rail_material.young_modulus / 1e6,
+        "rail_poisson": None if case.rail_material is None else case.rail_material.poisson_ratio,
         "grid_cells": case.grid.cells,
         "grid_cell_mm": None if case.grid.cell is None else case.grid.cell * mm,
         "tolerance": case.grid.tolerance,
@@ -250,7 +260,7 @@ def _solve_quadratic(case: Case) -> list[tuple[ContactResult, dict]]:
     gap = QuadraticGap(case.rx, case.ry)
     problem = NormalProblem(
         gap=gap,
-        e_star=combined_modulus(case.material, case.material),
+        e_star=case.e_star,
         load=case.load,
         curvatures=gap.curvatures,
         options={"grid": {"settings": case.grid.settings()}},

@@ -48,6 +48,8 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("installation", "string"),
     ("young_MPa", "float64"),
     ("poisson", "float64"),
+    ("rail_young_MPa", "float64"),
+    ("rail_poisson", "float64"),
     ("grid_cells", "int64"),
     ("grid_cell_mm", "float64"),
     ("tolerance", "float64"),

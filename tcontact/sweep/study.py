@@ -55,7 +55,7 @@ else:  # pragma: no cover
 
 SWEEP_KEYS = ("method", "load", "shift", "rx", "ry", "wheel", "rail")
 SECTIONS = ("name", "sweep", "installation", "material", "grid", "output", "wheel_profile", "rail_profile")
-MATERIAL_KEYS = ("young", "poisson")
+MATERIAL_KEYS = ("young", "poisson", "wheel_young", "wheel_poisson", "rail_young", "rail_poisson")
 GRID_KEYS = ("cells", "cell", "tolerance", "max_iterations", "margin")
 OUTPUT_KEYS = ("csv", "plots")
 
@@ -103,7 +103,8 @@ class Study:
         rx, ry: relative radii [m] (quadratic-gap studies; empty for wheel/rail).
         wheels, rails: profile names or paths (wheel/rail studies).
         installation: sorted (name, SI value) pairs (fields of tcontact.geometry.Installation).
-        material: material of both bodies.
+        material: material of both bodies (of the wheel / body 1 if rail_material is set).
+        rail_material: material of the rail / body 2 when it differs, else None.
         grid: grid-solver settings.
         profile_options: ((body, option pairs), ...) from [wheel_profile] / [rail_profile]
             (see :class:`tcontact.geometry.options.ProfileOptions`).
@@ -123,6 +124,7 @@ class Study:
     material: Material = field(default_factory=Material)
     grid: GridSpec = field(default_factory=GridSpec)
     profile_options: tuple = ()
+    rail_material: Material | None = None
     csv: bool = False
     plots: bool = True
 
@@ -132,7 +134,8 @@ class Study:
 
     def cases(self) -> list[Case]:
         """All cases, in sweep order (outer loops: profiles, radii, load, method; inner: shift)."""
-        common = {"installation": self.installation, "material": self.material, "grid": self.grid}
+        common = {"installation": self.installation, "material": self.material, "grid": self.grid,
+                  "rail_material": self.rail_material}
         out = []
         if self.kind == "quadratic":
             for rx, ry, load, method in itertools.product(self.rx, self.ry, self.loads, self.methods):
@@ -176,6 +179,8 @@ class Study:
             "installation_SI": dict(self.installation),
             "profile_options_SI": {body: dict(pairs) for body, pairs in self.profile_options},
             "material": {"young_MPa": self.material.young_modulus / 1e6, "poisson": self.material.poisson_ratio},
+            "rail_material": None if self.rail_material is None else {
+                "young_MPa": self.rail_material.young_modulus / 1e6, "poisson": self.rail_material.poisson_ratio},
             "grid": {
                 "cells": self.grid.cells,
                 "cell_mm": None if self.grid.cell is None else self.grid.cell * 1e3,
@@ -352,7 +357,14 @@ def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
     mat = data.get("material", {})
     _check_keys(mat, MATERIAL_KEYS, "[material]")
     young = parse_stress(mat.get("young", "2.1e5MPa"))
-    material = Material(young_modulus=young, poisson_ratio=_float(mat.get("poisson", 0.277), "poisson"))
+    poisson = _float(mat.get("poisson", 0.277), "poisson")
+    # Per body (wheel = body 1, rail = body 2 of a quadratic gap); each defaults to young/poisson.
+    per_body = [
+        Material(young_modulus=parse_stress(mat[f"{b}_young"]) if f"{b}_young" in mat else young,
+                 poisson_ratio=_float(mat[f"{b}_poisson"], f"{b}_poisson") if f"{b}_poisson" in mat else poisson)
+        for b in ("wheel", "rail")
+    ]
+    material, rail_material = per_body[0], (per_body[1] if per_body[1] != per_body[0] else None)
 
     grid = data.get("grid", {})
     _check_keys(grid, GRID_KEYS, "[grid]")
@@ -379,6 +391,7 @@ def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
         loads=loads,
         installation=tuple(sorted(installation)),
         material=material,
+        rail_material=rail_material,
         grid=spec,
         profile_options=tuple(p for p in profile_options if p[1]),
         csv=_bool(output.get("csv", False), "[output] csv"),

@@ -33,7 +33,6 @@ def installation_of(case):
 def solve_case(case) -> list:
     """[(ContactResult, extra row columns), ...], one per loaded contact patch of ``case``."""
     from ..geometry.gap import solve_wheel_rail
-    from ..materials import combined_modulus
     from .cases import _profile_digest
 
     options = dict(case.profile_options)
@@ -46,7 +45,7 @@ def solve_case(case) -> list:
         rail,
         installation_of(case),
         load=case.load,
-        e_star=combined_modulus(case.material, case.material),
+        e_star=case.e_star,
         method=method,
         **kwargs,
     )
