@@ -548,7 +548,7 @@ def solve_search(
     weights = _weights(patches, load_component)
     approach_h = _hertz_common_approach(patches, load, e_star, weights)
     active = [(p, w) for p, w in zip(patches, weights) if p.normal_approach(approach_h) > 0.0]
-    warn_untrusted_curvature(method, wheel, rail, [p.point for p, _ in active])
+    warn_untrusted_curvature(method, search.wheel.profile, search.rail.profile, [p.point for p, _ in active])
     grid_options = dict(options)
     if settings is not None:
         grid_options["settings"] = settings
