@@ -152,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     print(f"results: {report.out_dir / 'results.parquet'}", file=sys.stderr)
-    _print_curvature_flags(report.out_dir / "results.parquet")
+    print_curvature_flags(report.out_dir / "results.parquet")
     if report.interrupted:
         print("interrupted: run the same command again to compute the missing cases", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -162,7 +162,7 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_CASES_FAILED if report.failed else 0
 
 
-def _print_curvature_flags(path) -> None:
+def print_curvature_flags(path) -> None:
     """Say on stderr how many rows rest on a curvature flagged as not trustworthy."""
     import pyarrow as pa
     import pyarrow.compute as pc

@@ -535,7 +535,7 @@ class PointProfile(Profile):
             f"there will be flagged; a longer fit ({option_hint(self.body, 'curvature_length')}) or "
             "finer points help",
             ProfileCurvatureWarning,
-            stacklevel=3,
+            stacklevel=5,  # past __post_init__ and the dataclass __init__: the reader's caller
         )
 
     def derivatives(self, y):
