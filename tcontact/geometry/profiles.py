@@ -1,7 +1,6 @@
 """Wheel and rail cross-section profiles: surface z(y), slope and signed lateral radius.
 
-Conventions (those of CONTACT and SIMPACK profile files, see
-``shared/reference/profiles.md``): y lateral, +y towards the field side; z **positive
+Conventions (those of CONTACT and SIMPACK profile files): y lateral, +y towards the field side; z **positive
 downwards**. A wheel profile gives z = F(y), the increase of the wheel radius over the
 radius at the taping line (y = 0 at the taping line, flange back at y = −70 mm, flange tip
 at z ≈ +28 mm); a rail profile gives the depth below the crown of the *un-inclined* rail,
@@ -201,7 +200,7 @@ class SectionProfile(Profile):
         return z * MM, d1, d2 / MM
 
 
-# S1002: UIC 510-2 / EN 13715, coefficients as collected in shared/reference/profiles.md.
+# S1002: the section coefficients of UIC 510-2 / EN 13715.
 _S1002_SECTIONS = (
     Section("H", -70.0, -62.764705882, Arc(-49.5, 9.519259302, 20.5, +1.0)),
     Section("G", -62.764705882, -49.662510381, Arc(-55.0, 16.0, 12.0, +1.0)),

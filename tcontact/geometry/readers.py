@@ -1,4 +1,4 @@
-"""Readers for profile files: CSV, SIMPACK ``.prw``/``.prr``, MiniProf ``.ban``.
+"""Readers for profile files: CSV, SIMPACK ``.prw``/``.prr``, MiniProf ``.whl``/``.ban``.
 
 Every reader returns a :class:`~tcontact.geometry.profiles.PointProfile` in the package
 convention (SI m; y lateral, +y towards the field side, flange of a wheel at −y; z
@@ -7,10 +7,11 @@ positive downwards; rail profiles un-inclined, see :mod:`tcontact.geometry.profi
 File conventions and what the readers do with them:
 
 - **CSV** (``read_csv``): two columns y, z (more columns are ignored), optional ``#``
-  comment lines, an optional header row. A header ``y_mm,z_mm`` or ``y_m,z_m`` fixes the
-  unit; without one the ``unit`` argument does (default mm). z is positive downwards
+  comment lines, an optional header row. A header ``y_mm,z_mm`` (or ``y_cm``, ``y_m``,
+  ``y_um``, ``y_inch``) fixes the unit; without one the ``unit`` argument does (default
+  mm), and a ``unit`` that contradicts the header is refused. z is positive downwards
   unless ``z_up=True``; ``mirror_y=True`` flips y. This is the format of
-  ``shared/reference/data/s1002.csv`` and ``uic60.csv``.
+  ``tests/data/s1002.csv`` and ``uic60.csv``.
 - **SIMPACK** (``read_simpack``): the ``header`` block gives the type (0 rail, 1 wheel),
   the ``spline`` block the processing SIMPACK applies to the stored points, in its order:
   units factor ``units.len.f`` (file length per m), ``shift.y/z``, ``rotate`` (about x,
@@ -18,23 +19,27 @@ File conventions and what the readers do with them:
   ``inversion`` (point order). The reader applies the same steps, so CONTACT's
   ``MBench_S1002_v3.prw`` (stored with y → −y, ``mirror.y = 1``) comes out in the package
   convention directly. z in SIMPACK files is positive downwards, as here.
-- **MiniProf** (``read_miniprof``): ``key=value`` header lines, ``ColumnDef=X,Y``, then
+- **MiniProf** (``read_miniprof``, ``.whl`` wheel and ``.ban`` rail files): ``key=value``
+  header lines (``XYPoints`` is checked against the rows), ``ColumnDef=X,Y``, then
   data rows (a leading ``"`` is MiniProf's continuation mark and is skipped). X is lateral
   with the opposite sign to our y (the MiniProf benchmark file shipped with CONTACT has
   X = −y of its SIMPACK twin), Y is positive downwards; ``mirror_y`` overrides the default.
 
 Rails stored inclined (CONTACT's ``MBench_UIC60_v3.prr`` is "already canted" 1:40): pass
-``inclination=1/40`` and the reader rotates the points back (the inverse of
-:func:`tcontact.geometry.installation.incline`) and re-references them: z = 0 at the top
-of the head and y = 0 halfway between the two head sides 14 mm below the top (the gauge
-measuring depth), which is the axis of a symmetric rail. Every reader warns
-(:class:`ProfileConventionWarning`) when a rail looks inclined but no inclination was given.
+``inclination=1/40`` (CLI ``--rail-file-inclination 1/40``) and the reader rotates the points
+back (the inverse of :func:`tcontact.geometry.installation.incline`) and re-references them:
+z = 0 at the top of the head and y = 0 halfway between the two head sides 14 mm below the
+top (the gauge measuring depth), which is the axis of a symmetric rail. A rail whose top
+lies more than 2 mm from that centre without an inclination is refused
+(:func:`rail_cant_check`); ``inclination=0`` declares it not inclined.
 
-Checks (:class:`InvalidInputError` with the reason): non-finite, unsorted, duplicated or
-too few points (see :func:`~tcontact.geometry.profiles.validate_points`); a lateral span
-outside 10..400 mm (wrong unit: a file in m read as mm spans < 1 mm); a wheel whose flange
-(its largest z) is on the +y side (mirrored y) or that hangs upwards (z up); a rail whose
-crown is a maximum of z (z up).
+Before the checks, :func:`make_profile` cleans the points (:mod:`.cleanup`: duplicates,
+local disorder, non-monotone ends, isolated spikes; each repair reported as a
+:class:`ProfileCleanupWarning`). Checks (:class:`InvalidInputError` with the reason and the
+option that fixes it): non-finite, too few or non-monotone points; a lateral span that fits
+cm, m or inch better than mm (:func:`check_unit`); a wheel whose flange (its largest z) is
+on the +y side (mirrored y) or that hangs upwards (z up); a rail whose crown is a maximum of
+z (z up); a truncated SIMPACK point block or MiniProf file (file and line).
 """
 
 from __future__ import annotations
