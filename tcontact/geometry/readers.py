@@ -136,12 +136,12 @@ def check_convention(y: np.ndarray, z: np.ndarray, body: str, name: str, unit_ho
             raise InvalidInputError(
                 f"{name}: the wheel's largest z is {up / MM:.3g} mm above the median but its smallest "
                 f"{down / MM:.3g} mm below: z seems to point upwards (this package: z positive "
-                "downwards, the flange tip is the largest z); use --wheel-z-up (Python: z_up=True)"
+                "downwards, the flange tip is the largest z); give (or drop) --wheel-z-up (Python: z_up=)"
             )
         if y[k_max] > 0.5 * (y[0] + y[-1]):
             raise InvalidInputError(
                 f"{name}: the flange (largest z, at y = {y[k_max] / MM:.4g} mm) is on the +y side; "
-                "this package puts the flange at −y (field side +y): use --wheel-mirror (Python: mirror_y=True)"
+                "this package puts the flange at −y (field side +y): give (or drop) --wheel-mirror (Python: mirror_y=)"
             )
     else:
         k_min = int(np.argmin(z))
@@ -149,7 +149,7 @@ def check_convention(y: np.ndarray, z: np.ndarray, body: str, name: str, unit_ho
         if 0 < k_max < y.size - 1 and (k_min in (0, y.size - 1)):
             raise InvalidInputError(
                 f"{name}: the rail's crown is a maximum of z: z seems to point upwards (this "
-                "package: z = depth below the crown, positive downwards); use --rail-z-up (Python: z_up=True)"
+                "package: z = depth below the crown, positive downwards); give (or drop) --rail-z-up (Python: z_up=)"
             )
 
 
