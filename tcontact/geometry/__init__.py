@@ -20,6 +20,8 @@ from .gap import (
     wheel_rail_problems,
 )
 from .installation import Installation
+from .options import ProfileOptions
+from .pair import PairReport, pair_report
 from .profiles import (
     PointProfile,
     Profile,
@@ -31,7 +33,14 @@ from .profiles import (
     s1002,
     uic60,
 )
-from .readers import ProfileConventionWarning, load_profile, read_csv, read_miniprof, read_simpack
+from .readers import (
+    ProfileCleanupWarning,
+    ProfileConventionWarning,
+    load_profile,
+    read_csv,
+    read_miniprof,
+    read_simpack,
+)
 from .search import ContactPoint, ContactPointInfo, ContactSearch, contact_search
 
 __all__ = [
@@ -39,10 +48,13 @@ __all__ = [
     "ContactPointInfo",
     "ContactSearch",
     "Installation",
+    "PairReport",
     "PointProfile",
     "Profile",
+    "ProfileCleanupWarning",
     "ProfileConventionWarning",
     "ProfileCurvatureWarning",
+    "ProfileOptions",
     "SectionProfile",
     "WheelRailGap",
     "WheelRailPatch",
@@ -52,6 +64,7 @@ __all__ = [
     "circle_profile",
     "contact_search",
     "load_profile",
+    "pair_report",
     "rail_60e2",
     "read_csv",
     "read_miniprof",
