@@ -200,7 +200,7 @@ class SectionProfile(Profile):
         return z * MM, d1, d2 / MM
 
 
-# S1002: the section coefficients of UIC 510-2 / EN 13715.
+# S1002: the polynomial and circle sections A..H of UIC 510-2 / EN 13715.
 _S1002_SECTIONS = (
     Section("H", -70.0, -62.764705882, Arc(-49.5, 9.519259302, 20.5, +1.0)),
     Section("G", -62.764705882, -49.662510381, Arc(-55.0, 16.0, 12.0, +1.0)),
