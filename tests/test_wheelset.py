@@ -179,7 +179,11 @@ def test_cli_rail_file_inclination_changes_the_geometry(capsys):
             "--wheel", str(DATA / "MBench_S1002_v3.prw"), "--rail", str(DATA / "MBench_UIC60_v3.prr")]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        assert main(base) == 0
+        # Read without its inclination the stored rail is refused (it looks inclined); 0
+        # declares it not inclined and reads it as stored.
+        assert main(base) == 3
+        assert "--rail-file-inclination 1/40" in capsys.readouterr().err
+        assert main([*base, "--rail-file-inclination", "0"]) == 0
         plain = json.loads(capsys.readouterr().out.splitlines()[0])
         assert main([*base, "--rail-file-inclination", "1/40"]) == 0
         unlined = json.loads(capsys.readouterr().out.splitlines()[0])

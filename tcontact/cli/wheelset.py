@@ -13,11 +13,11 @@ import sys
 
 from ..errors import InvalidInputError
 from ..geometry.installation import Installation
-from ..geometry.readers import load_profile
 from ..geometry.wheelset import SIDES, WheelsetPosition, rigid_roll, solve_wheelset, wheelset_records
 from ..normal.grid import GridSettings
 from ..units import parse_angle, parse_force, parse_length, parse_ratio
 from .common import add_material_arguments, contact_modulus, format_table, print_json
+from .profile_options import add_profile_arguments, profiles_from_args
 
 METHODS = ("grid", "strip", "hertz", "kp", "kpec")
 
@@ -66,11 +66,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--flange-back", default="1360", help="flange-back distance (default 1360 mm)")
     p.add_argument("--wheel-radius", default="460", help="nominal rolling radius (default 460 mm)")
     p.add_argument("--inclination", default="1/40", help="rail inclination (default 1/40)")
-    p.add_argument(
-        "--rail-file-inclination",
-        default=None,
-        help="a rail file stored inclined (e.g. 1/40 for the benchmark's MBench .prr): un-incline it on reading",
-    )
+    add_profile_arguments(p)  # --wheel-smoothing ..., --rail-file-inclination
     add_material_arguments(p)
     p.add_argument("--cell", default="0.2mm", help="grid cell size for grid and strip (default 0.2 mm)")
     p.add_argument("--method", default="grid", help=f"one of {', '.join(METHODS)} (default grid)")
@@ -91,10 +87,7 @@ def run(args: argparse.Namespace) -> int:
     method = args.method.strip()
     if method not in METHODS:
         raise InvalidInputError(f"--method {args.method!r}: use one of {', '.join(METHODS)}")
-    rail_options = {}
-    if args.rail_file_inclination:
-        rail_options["inclination"] = parse_ratio(args.rail_file_inclination, "--rail-file-inclination")
-    wheel, rail = load_profile(args.wheel, "wheel"), load_profile(args.rail, "rail", **rail_options)
+    wheel, rail = profiles_from_args(args)
     track = _track(args)
     y, yaw = parse_length(args.y, "--y"), parse_angle(args.yaw, "--yaw")
     if args.roll.strip() == "auto":
