@@ -17,7 +17,7 @@ import sys
 from ..errors import InvalidInputError
 from ..units import parse_length, parse_values
 from .common import format_table, print_json
-from .geometry import add_wheel_rail_arguments, allow_negative_ranges, installation_from
+from .geometry import add_wheel_rail_arguments, installation_from
 from .profile_options import profiles_from_args
 
 COLUMNS = [
@@ -51,7 +51,6 @@ def add_parser(subparsers) -> None:
     p.add_argument("--png", metavar="FILE", help="write the six-panel picture to FILE (.png)")
     p.add_argument("--rrd", metavar="FILE", help="write the pair per shift as a rerun recording (.rrd)")
     p.add_argument("--json", action="store_true", help="one JSON object per shift and contact point, then a summary")
-    allow_negative_ranges(p)
     p.set_defaults(run=run)
 
 
