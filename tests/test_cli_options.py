@@ -172,14 +172,17 @@ def test_rail_file_inclination_unrotates_an_inclined_file(cli):
     # un-inclined it touches S1002 where the built-in 60E1 does: the 300 mm crown, γ = 1.39°.
     args = ["geometry", "--wheel", "s1002", "--max-clearance", "0", "--json"]
     builtin = ok(cli(*args, "--rail", "uic60")).rows[0]
-    with pytest.warns(UserWarning, match="looks inclined"):
-        raw = ok(cli(*args, "--rail", str(DATA / "MBench_UIC60_v3.prr"))).rows[0]
+    # Read without its inclination the file is refused; "0" reads it as stored (not inclined).
+    refused_raw = cli(*args, "--rail", str(DATA / "MBench_UIC60_v3.prr"))
+    assert refused_raw.returncode == 3 and "looks inclined" in refused_raw.stderr
+    assert "--rail-file-inclination 1/40" in refused_raw.stderr
+    raw = ok(cli(*args, "--rail", str(DATA / "MBench_UIC60_v3.prr"), "--rail-file-inclination", "0")).rows[0]
     fixed = ok(cli(*args, "--rail", str(DATA / "MBench_UIC60_v3.prr"), "--rail-file-inclination", "1/40")).rows[0]
     assert fixed["contact_angle_deg"] == pytest.approx(builtin["contact_angle_deg"], abs=0.05)
     assert fixed["rail_radius_mm"] == pytest.approx(300.0, rel=0.01)
     assert abs(raw["contact_angle_deg"] - builtin["contact_angle_deg"]) > 0.5
     refused = cli(*args, "--rail", "uic60", "--rail-file-inclination", "1/40")
-    assert refused.returncode == 3 and "takes no reader options" in refused.stderr
+    assert refused.returncode == 3 and "--rail-file-inclination: the built-in profile" in refused.stderr
 
 
 # ---------------------------------------------------------------------------- geometry
