@@ -96,7 +96,7 @@ def test_separate_wheel_and_rail_materials(capsys):
     p_soft = json.loads(capsys.readouterr().out.splitlines()[0])["p_max_MPa"]
     assert p_soft / p_same == pytest.approx((2 / 3) ** (2 / 3), rel=1e-9)
     assert main(base + ["--wheel-poisson", "x"]) == 3
-    assert "--wheel-poisson 'x' is not a number" in capsys.readouterr().err
+    assert "cannot read --wheel-poisson 'x'" in capsys.readouterr().err
     # In a study: [material] rail_young / rail_poisson.
     study = study_from_mapping({"sweep": {"rx": "300", "ry": "300", "load": "100kN"},
                                 "material": {"young": "2.1e5", "rail_young": "1.05e5", "rail_poisson": 0.3}})
