@@ -23,6 +23,7 @@ from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..units import parse_quantity, parse_ratio, parse_values
 from .common import failure_status, format_table, mark_unconverged, option, print_json
 from .outputs import record_and_write_wheel_rail
+from .profile_options import add_profile_arguments, profiles_from_args
 
 COLUMNS = [
     ("shift_mm", "shift [mm]", "+.2f"),
@@ -63,11 +64,7 @@ def add_wheel_rail_arguments(p: argparse.ArgumentParser, *, shift_help: str) -> 
     p.add_argument("--inclination", help="rail inclination (default 1/40)")
     p.add_argument("--roll", help="wheel roll angle, bare number in rad (or mrad, deg), + lifts the field side (default 0)")
     p.add_argument("--gauge", help="track gauge at 14 mm below the top (default 1435 mm)")
-    p.add_argument(
-        "--rail-file-inclination",
-        default=None,
-        help="a rail file stored inclined (e.g. 1/40 for CONTACT's MBench .prr): un-incline it on reading",
-    )
+    add_profile_arguments(p)
 
 
 def profile_path_check(text: str, what: str) -> None:
@@ -77,19 +74,12 @@ def profile_path_check(text: str, what: str) -> None:
 
 
 def profiles_from(args: argparse.Namespace):
-    """(wheel, rail) profiles from --wheel/--rail."""
-    from ..geometry.readers import load_profile
-
-    if not args.wheel or not args.rail:
-        raise InvalidInputError("give both --wheel and --rail (e.g. --wheel s1002 --rail uic60)")
-    profile_path_check(args.wheel, "--wheel")
-    profile_path_check(args.rail, "--rail")
-    wheel = load_profile(args.wheel, "wheel")
-    rail_options = {}
-    if args.rail_file_inclination:
-        rail_options["inclination"] = parse_ratio(args.rail_file_inclination, "--rail-file-inclination")
-    rail = load_profile(args.rail, "rail", **rail_options)
-    return wheel, rail
+    """(wheel, rail) profiles from --wheel/--rail and their profile-file options."""
+    if args.wheel:
+        profile_path_check(args.wheel, "--wheel")
+    if args.rail:
+        profile_path_check(args.rail, "--rail")
+    return profiles_from_args(args)
 
 
 def installation_from(args: argparse.Namespace, shift: float = 0.0):
@@ -166,6 +156,7 @@ SOLVE_COLUMNS = [
     ("contact_angle_deg", "γ [°]", ".2f"),
     ("normal_force_N", "N [N]", ".6g"),
     *RESULT_COLUMNS[1:],
+    ("curvature_trusted", "radii ok", ""),
 ]
 
 

@@ -20,6 +20,7 @@ from ..errors import InvalidInputError
 from ..sweep.execute import run_study
 from ..sweep.study import load_study, study_from_mapping
 from ..viz.recording import add_recording_arguments, recording_from_args
+from .profile_options import add_profile_arguments, profile_overrides
 
 EXIT_CASES_FAILED = 5
 EXIT_INTERRUPTED = 130
@@ -45,10 +46,14 @@ def add_parser(subparsers) -> None:
     g.add_argument("--rx", help="quadratic gap: relative radii along x, e.g. 300:600:100 (mm)")
     g.add_argument("--ry", help="quadratic gap: relative radii along y (mm)")
     g.add_argument("--name", help="study name (plot titles)")
+    add_profile_arguments(p)
     s = p.add_argument_group("settings")
     s.add_argument("--inclination", help="rail inclination, e.g. 1/40")
     s.add_argument("--young", help="Young's modulus of both bodies (default 2.1e5 MPa)")
     s.add_argument("--poisson", help="Poisson's ratio of both bodies (default 0.277)")
+    for body in ("wheel", "rail"):
+        s.add_argument(f"--{body}-young", help=f"Young's modulus of the {body} (default --young)")
+        s.add_argument(f"--{body}-poisson", help=f"Poisson's ratio of the {body} (default --poisson)")
     s.add_argument("--cells", help="grid cells along the longer side of the window")
     s.add_argument("--cell", help="grid cell size, e.g. 0.1mm")
     s.add_argument("--tol", help="grid stopping tolerance (default 1e-8)")
@@ -85,7 +90,9 @@ def overrides_from(args: argparse.Namespace) -> dict:
         out["name"] = args.name
     if args.inclination is not None:
         out["installation"] = {"inclination": args.inclination}
-    material = {"young": args.young, "poisson": args.poisson}
+    out.update(profile_overrides(args))  # [wheel_profile] / [rail_profile]
+    material = {"young": args.young, "poisson": args.poisson, "wheel_young": args.wheel_young,
+                "wheel_poisson": args.wheel_poisson, "rail_young": args.rail_young, "rail_poisson": args.rail_poisson}
     out["material"] = {k: v for k, v in material.items() if v is not None}
     grid = {"cells": args.cells, "cell": args.cell, "tolerance": args.tol, "max_iterations": args.max_iter}
     out["grid"] = {k: v for k, v in grid.items() if v is not None}
@@ -153,6 +160,7 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     print(f"results: {report.out_dir / 'results.parquet'}", file=sys.stderr)
+    print_curvature_flags(report.out_dir / "results.parquet")
     if report.interrupted:
         print("interrupted: run the same command again to compute the missing cases", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -160,6 +168,30 @@ def run(args: argparse.Namespace) -> int:
         print("some cases were lost to worker failures: run the same command again", file=sys.stderr)
         return EXIT_CASES_FAILED
     return EXIT_CASES_FAILED if report.failed_stored else 0
+
+
+def print_curvature_flags(path) -> None:
+    """Say on stderr how many rows rest on a curvature flagged as not trustworthy."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    if not path.is_file():
+        return
+    from ..geometry.trust import CURVATURE_METHODS
+
+    table = pq.read_table(path, columns=["method", "curvature_trusted"])
+    bad = pc.and_(pc.equal(table["curvature_trusted"], False),
+                  pc.is_in(table["method"], value_set=pa.array(sorted(CURVATURE_METHODS))))
+    methods = sorted(set(pc.filter(table["method"], bad).to_pylist()))
+    flagged = len(pc.filter(table["method"], bad))
+    if flagged:
+        print(
+            f"FLAGGED: {flagged} row(s) ({', '.join(methods)}) rest on a profile curvature that is not "
+            "trustworthy (curvature_trusted = false; the warnings column says where); the grid and "
+            "strip rows use the gap itself",
+            file=sys.stderr,
+        )
 
 
 def _recording(args: argparse.Namespace):

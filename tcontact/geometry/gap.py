@@ -44,6 +44,7 @@ from ..results import ContactResult, result_record
 from .installation import Installation
 from .profiles import MM, Profile
 from .search import ContactPoint, ContactSearch, contact_search
+from .trust import warn_untrusted_curvature
 
 #: Sampling step of the profiles along their own y when building a gap table [m].
 TABLE_STEP = 2e-6
@@ -465,6 +466,7 @@ class WheelRailResult:
                 rolling_radius_mm=p.point.rolling_radius / MM,
                 clearance_mm=p.point.clearance / MM,
                 points=len(p.points),
+                curvature_trusted=p.point.curvature_trusted,
             )
             rows.append(row)
         rows.append(
@@ -543,6 +545,7 @@ def solve_search(
     weights = _weights(patches, load_component)
     approach_h = _hertz_common_approach(patches, load, e_star, weights)
     active = [(p, w) for p, w in zip(patches, weights) if p.normal_approach(approach_h) > 0.0]
+    warn_untrusted_curvature(method, search.wheel.profile, search.rail.profile, [p.point for p, _ in active])
     grid_options = dict(options)
     if settings is not None:
         grid_options["settings"] = settings

@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InvalidInputError
+from ..geometry.options import options_from_mapping
 from ..materials import Material
 from ..normal.methods import available_methods
 from ..units import parse_angle, parse_length, parse_ratio, parse_stress, parse_values
@@ -57,9 +58,9 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 SWEEP_KEYS = ("method", "load", "shift", "rx", "ry", "wheel", "rail")
-SECTIONS = ("name", "sweep", "installation", "material", "grid", "strip", "output")
+SECTIONS = ("name", "sweep", "installation", "material", "grid", "strip", "output", "wheel_profile", "rail_profile")
 STRIP_KEYS = ("strips",)
-MATERIAL_KEYS = ("young", "poisson")
+MATERIAL_KEYS = ("young", "poisson", "wheel_young", "wheel_poisson", "rail_young", "rail_poisson")
 GRID_KEYS = ("cells", "cell", "tolerance", "max_iterations", "margin")
 OUTPUT_KEYS = ("csv", "plots")
 
@@ -94,9 +95,12 @@ class Study:
         rx, ry: relative radii [m] (quadratic-gap studies; empty for wheel/rail).
         wheels, rails: profile names or paths (wheel/rail studies).
         installation: sorted (name, SI value) pairs (fields of tcontact.geometry.Installation).
-        material: material of both bodies.
+        material: material of both bodies (of the wheel / body 1 if rail_material is set).
+        rail_material: material of the rail / body 2 when it differs, else None.
         grid: grid-solver settings.
         strips: strip count of the strip, kp and kpec methods (None: their defaults).
+        profile_options: ((body, option pairs), ...) from [wheel_profile] / [rail_profile]
+            (see :class:`tcontact.geometry.options.ProfileOptions`).
         csv: also write results.csv.
         plots: write PNG plots.
     """
@@ -113,6 +117,8 @@ class Study:
     material: Material = field(default_factory=Material)
     grid: GridSpec = field(default_factory=GridSpec)
     strips: int | None = None
+    profile_options: tuple = ()
+    rail_material: Material | None = None
     csv: bool = False
     plots: bool = True
 
@@ -123,7 +129,7 @@ class Study:
     def cases(self) -> list[Case]:
         """All cases, in sweep order (outer loops: profiles, radii, load, method; inner: shift)."""
         common = {"installation": self.installation, "material": self.material, "grid": self.grid,
-                  "strips": self.strips}
+                  "strips": self.strips, "rail_material": self.rail_material}
         out = []
         if self.kind == "quadratic":
             for rx, ry, load, method in itertools.product(self.rx, self.ry, self.loads, self.methods):
@@ -132,7 +138,8 @@ class Study:
             for wheel, rail, load, method, shift in itertools.product(
                 self.wheels, self.rails, self.loads, self.methods, self.shifts
             ):
-                out.append(Case(method=method, load=load, wheel=wheel, rail=rail, shift=shift, **common))
+                out.append(Case(method=method, load=load, wheel=wheel, rail=rail, shift=shift,
+                                profile_options=self.profile_options, **common))
         return out
 
     def swept(self) -> dict[str, tuple]:
@@ -164,7 +171,10 @@ class Study:
                 "rail": list(self.rails),
             },
             "installation_SI": dict(self.installation),
+            "profile_options_SI": {body: dict(pairs) for body, pairs in self.profile_options},
             "material": {"young_MPa": self.material.young_modulus / 1e6, "poisson": self.material.poisson_ratio},
+            "rail_material": None if self.rail_material is None else {
+                "young_MPa": self.rail_material.young_modulus / 1e6, "poisson": self.rail_material.poisson_ratio},
             "grid": {
                 "cells": self.grid.cells,
                 "cell_mm": None if self.grid.cell is None else self.grid.cell * 1e3,
@@ -304,10 +314,18 @@ def _installation(inst: dict, quadratic: bool) -> tuple:
     return tuple(sorted(installation))
 
 
-def _material(mat: dict) -> Material:
+def _material(mat: dict) -> tuple[Material, Material | None]:
+    """(wheel or body-1 material, rail or body-2 material if it differs else None)."""
     _check_keys(mat, MATERIAL_KEYS, "[material]")
     young = parse_stress(mat.get("young", "2.1e5MPa"), "[material] young")
-    return Material(young_modulus=young, poisson_ratio=_float(mat.get("poisson", 0.277), "poisson"))
+    poisson = _float(mat.get("poisson", 0.277), "poisson")
+    # Per body (wheel = body 1, rail = body 2 of a quadratic gap); each defaults to young/poisson.
+    per_body = [
+        Material(young_modulus=parse_stress(mat[f"{b}_young"], f"[material] {b}_young") if f"{b}_young" in mat else young,
+                 poisson_ratio=_float(mat[f"{b}_poisson"], f"{b}_poisson") if f"{b}_poisson" in mat else poisson)
+        for b in ("wheel", "rail")
+    ]
+    return per_body[0], (per_body[1] if per_body[1] != per_body[0] else None)
 
 
 def _grid(grid: dict) -> GridSpec:
@@ -331,18 +349,32 @@ def _strips(strip: dict) -> int | None:
     return strips
 
 
+def _profile_options(data: dict, quadratic: bool) -> tuple:
+    """((body, option pairs), ...) of [wheel_profile] / [rail_profile] (empty sections dropped)."""
+    profile_options = tuple(
+        (body, options_from_mapping(data[f"{body}_profile"], body, f"[{body}_profile]").pairs())
+        for body in ("rail", "wheel") if data.get(f"{body}_profile")
+    )
+    if quadratic and profile_options:
+        raise InvalidInputError("[wheel_profile] / [rail_profile] apply to wheel/rail studies, not to a quadratic gap")
+    return tuple(p for p in profile_options if p[1])
+
+
 def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
     """Build and validate a :class:`Study` from a TOML-shaped mapping (see module doc)."""
     _check_keys(data, SECTIONS, "the study")
     values = _sweep_values(data.get("sweep", {}), Path(base_dir))
     output = data.get("output", {})
     _check_keys(output, OUTPUT_KEYS, "[output]")
+    material, rail_material = _material(data.get("material", {}))
     return Study(
         name=str(data.get("name", "study")),
         installation=_installation(data.get("installation", {}), "rx" in values),
-        material=_material(data.get("material", {})),
+        material=material,
+        rail_material=rail_material,
         grid=_grid(data.get("grid", {})),
         strips=_strips(data.get("strip", {})),
+        profile_options=_profile_options(data, "rx" in values),
         csv=_bool(output.get("csv", False), "[output] csv"),
         plots=_bool(output.get("plots", True), "[output] plots"),
         **values,

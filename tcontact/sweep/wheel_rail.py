@@ -15,8 +15,7 @@ import os
 
 from ..geometry.gap import solve_wheel_rail
 from ..geometry.installation import Installation
-from ..geometry.readers import load_profile
-from ..materials import combined_modulus
+from ..geometry.options import ProfileOptions
 
 MM = 1e-3
 
@@ -30,9 +29,10 @@ def profile_digest(name: str | None) -> str | None:
 
 
 @functools.lru_cache(maxsize=32)
-def _profile(spec: str, body: str, digest: str | None):
-    """The profile named ``spec`` (built-in name or file); ``digest`` keys edited files apart."""
-    return load_profile(spec, body)
+def _profile(spec: str, body: str, digest: str | None, options: tuple = ()):
+    """The profile named ``spec`` (built-in name or file) read with ``options`` (option pairs);
+    ``digest`` keys edited files apart."""
+    return ProfileOptions.from_pairs(options).load(spec, body)
 
 
 def installation_of(case) -> Installation:
@@ -45,14 +45,15 @@ def solve_wheel_rail_case(case, options: dict) -> list:
 
     ``options``: keyword options of the method (grid ``settings``, strip ``strips``).
     """
-    wheel = _profile(case.wheel, "wheel", profile_digest(case.wheel))
-    rail = _profile(case.rail, "rail", profile_digest(case.rail))
+    profile_options = dict(case.profile_options)
+    wheel = _profile(case.wheel, "wheel", profile_digest(case.wheel), profile_options.get("wheel", ()))
+    rail = _profile(case.rail, "rail", profile_digest(case.rail), profile_options.get("rail", ()))
     result = solve_wheel_rail(
         wheel,
         rail,
         installation_of(case),
         load=case.load,
-        e_star=combined_modulus(case.material, case.material),
+        e_star=case.e_star,
         method=case.method,
         **options,
     )
@@ -76,6 +77,7 @@ def solve_wheel_rail_case(case, options: dict) -> list:
                     "rolling_radius_mm": point.rolling_radius / MM,
                     "rx_patch_mm": 0.5 / a / MM if a > 0 else None,
                     "ry_patch_mm": 0.5 / b / MM if b > 0 else None,
+                    "curvature_trusted": bool(point.curvature_trusted),
                 },
             )
         )
