@@ -194,10 +194,6 @@ def warm_up() -> None:
     _WARMED.add(arch)
 
 
-#: The former private name, still imported by ``tcontact.sweep.cases``.
-_warm_up = warm_up
-
-
 def automatic_levels(window: Window, dx: float, dy: float, coarsest: int = 96, most: int = 3) -> int:
     """Levels of a multilevel start that keep the coarsest grid at >= ``coarsest`` cells a side."""
     shorter = min(window.width / dx, window.height / dy)
