@@ -11,17 +11,13 @@ from pathlib import Path
 
 import rerun as rr
 
-from ..errors import InvalidInputError
 from .profiles import log_contact_search
-from .recording import APPLICATION_ID
+from .recording import APPLICATION_ID, prepare_rrd_path
 
 
 def write_pair_rrd(path, shifts, searches, *, application_id: str = APPLICATION_ID) -> Path:
     """Write the contact searches (one per shift [m], None where there was no contact) to ``path``."""
-    path = Path(path)
-    if path.suffix != ".rrd":
-        raise InvalidInputError(f"recording path {str(path)!r} must end in .rrd")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    path = prepare_rrd_path(path)
     rec = rr.RecordingStream(application_id)
     rec.save(path)
     try:

@@ -53,6 +53,15 @@ def add_recording_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def prepare_rrd_path(path, what: str = "recording path") -> Path:
+    """``path`` as a Path after checking it ends in .rrd; its folder is created."""
+    path = Path(path)
+    if path.suffix != ".rrd":
+        raise InvalidInputError(f"{what} {str(path)!r}: the recording file name must end in .rrd")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
+
+
 def recording_requested(args: argparse.Namespace) -> bool:
     return bool(getattr(args, "rrd", None) or getattr(args, "connect", None) or getattr(args, "serve", False))
 
@@ -74,10 +83,7 @@ def recording_from_args(args: argparse.Namespace, *, application_id: str = APPLI
     if getattr(args, "serve", False) and (rrd or getattr(args, "connect", None)):
         raise InvalidInputError("--serve cannot be combined with --rrd or --connect: give one of them")
     if rrd:
-        path = Path(rrd)
-        if path.suffix != ".rrd":
-            raise InvalidInputError(f"--rrd {rrd!r}: the recording file name must end in .rrd")
-        path.parent.mkdir(parents=True, exist_ok=True)
+        prepare_rrd_path(rrd, "--rrd")
     rec = rr.RecordingStream(application_id)
     sinks = []
     if rrd:
@@ -292,10 +298,7 @@ def write_rrd(
     """
     import rerun as rr
 
-    path = Path(path)
-    if path.suffix != ".rrd":
-        raise InvalidInputError(f"recording path {str(path)!r} must end in .rrd")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    path = prepare_rrd_path(path)
     rec = rr.RecordingStream(application_id)
     rec.save(path)
     try:
