@@ -160,3 +160,22 @@ def test_a_new_name_is_the_same_study(tmp_path):
         again = run(hertz_study(name="renamed"), tmp_path)
     assert again.skipped == 3 and again.computed == []
     assert json.loads((tmp_path / "study.json").read_text())["name"] == "renamed"
+
+
+@pytest.mark.parametrize(
+    "section, message",
+    [
+        ('[sweep]\nload = "100kN"\nshift = "0:2:1"\nwheel = "nosuch.prw"\n', "sweep wheel 'nosuch.prw'.*does not exist"),
+        ('[sweep]\nload = "100kN"\nshift = "0:2:1"\n[installation]\nwheel_radius = "5"\n', "wheel radius 5 mm"),
+        ('[sweep]\nload = "100kN"\nshift = "0:2:1"\n[installation]\ninclination = "nan"\n', "inclination"),
+        ('[sweep]\nload = "100kN"\nshift = "0:200:100"\n', "lateral shift 200 mm must be within"),
+    ],
+)
+def test_every_study_value_is_checked_before_the_first_case(tmp_path, capsys, section, message):
+    """A value that every case would fail on stops the study at once (exit 3), nothing written."""
+    study = tmp_path / "s.toml"
+    study.write_text(section)
+    out = tmp_path / "never"
+    assert main(["sweep", str(study), "--out", str(out), "--inline", "--quiet"]) == 3
+    assert __import__("re").search(message, capsys.readouterr().err)
+    assert not out.exists()

@@ -42,11 +42,13 @@ import itertools
 import math
 import os
 import sys
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from ..geometry.options import options_from_mapping
+from ..geometry.installation import Installation
+from ..geometry.options import ProfileOptions, options_from_mapping
 from ..materials import Material
 from ..normal.methods import available_methods
 from ..units import parse_angle, parse_length, parse_ratio, parse_stress, parse_values
@@ -360,14 +362,37 @@ def _profile_options(data: dict, quadratic: bool) -> tuple:
     return tuple(p for p in profile_options if p[1])
 
 
+def check_wheel_rail(study: Study) -> None:
+    """Refuse, before any case runs, what every case of a wheel/rail study would fail on: a
+    profile file that is missing or unreadable, an installation value out of its range."""
+    if study.kind != "wheel_rail":
+        return
+    for shift in study.shifts:
+        try:
+            Installation(**dict(study.installation), shift=shift)
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"[installation] / shift: {exc}") from exc
+    options = dict(study.profile_options)
+    for body, specs in (("wheel", study.wheels), ("rail", study.rails)):
+        for spec in specs:
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")  # notices are the cases' to give, once
+                    ProfileOptions.from_pairs(options.get(body, ())).load(spec, body)
+            except (InvalidInputError, OSError) as exc:
+                raise InvalidInputError(f"sweep {body} {spec!r}: {exc}") from exc
+
+
 def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
-    """Build and validate a :class:`Study` from a TOML-shaped mapping (see module doc)."""
+    """Build and validate a :class:`Study` from a TOML-shaped mapping (see module doc).
+
+    Every value is checked here, before the first case runs (:func:`check_wheel_rail`)."""
     _check_keys(data, SECTIONS, "the study")
     values = _sweep_values(data.get("sweep", {}), Path(base_dir))
     output = data.get("output", {})
     _check_keys(output, OUTPUT_KEYS, "[output]")
     material, rail_material = _material(data.get("material", {}))
-    return Study(
+    study = Study(
         name=str(data.get("name", "study")),
         installation=_installation(data.get("installation", {}), "rx" in values),
         material=material,
@@ -379,6 +404,8 @@ def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
         plots=_bool(output.get("plots", True), "[output] plots"),
         **values,
     )
+    check_wheel_rail(study)
+    return study
 
 
 def read_study_file(path: str | os.PathLike) -> dict:
