@@ -23,9 +23,21 @@ def update_direction(g, p, t, beta):
     return np.where(p > 0, g + beta * t, 0.0)
 
 
-def step_dots(r, t, g, p):
+def gap_from_padded(padded, scale, h, p, offset):
+    u = scale * padded[:, : h.shape[1]]
+    g, sums = gap_and_mean(u, h, p, offset)
+    return u, g, sums
+
+
+def shift_norm_mask(g, p, shift):
+    g, sums = shift_and_norm(g, p, shift)
+    return g, np.where(p > 0, g, 0.0), sums
+
+
+def step_dots_from_padded(padded, scale, t, g, p):
+    r = scale * padded[:, : t.shape[1]]
     c = p > 0
-    return np.array([r[c].sum(), (r * t)[c].sum(), t[c].sum(), (g * t)[c].sum()])
+    return r, np.array([r[c].sum(), (r * t)[c].sum(), t[c].sum(), (g * t)[c].sum()])
 
 
 def update_pressure(p, g, t, tau):
@@ -38,17 +50,10 @@ def update_pressure(p, g, t, tau):
     return new, p.copy(), np.array([new.sum(), overlap.sum(), (new > 0).sum(), clipped.sum()])
 
 
-def update_displacement(u, r, tau, scale):
-    return scale * (u - tau * r)
-
-
-def rescale_and_change(p, p_old, scale):
+def rescale_and_change(p, p_old, scale, u, r, tau, move_u):
     q = p * scale
-    return q, np.array([np.abs(q - p_old).sum(), q.sum()])
-
-
-def multiply_spectrum(spectrum, kernel_hat):
-    return spectrum * kernel_hat
+    u = scale * (u - tau * r) if move_u else u
+    return q, u, np.array([np.abs(q - p_old).sum(), q.sum()])
 
 
 def love_kernel_wrapped(shape, dx, dy):
@@ -62,15 +67,60 @@ def love_kernel_wrapped(shape, dx, dy):
     return love_influence(ox[None, :] * dx, oy[:, None] * dy, dx, dy)
 
 
-def masked_copy(g, p):
-    return np.where(p > 0, g, 0.0)
-
-
-def contact_sum(z, p):
-    return np.array([z[p > 0].sum()])
+def contact_sum_from_padded(padded, scale, p):
+    z = scale * padded[:, : p.shape[1]]
+    return z, np.array([z[p > 0].sum()])
 
 
 def center_on_contact(z, p, shift, g):
     c = p > 0
     out = np.where(c, z - shift, 0.0)
     return out, np.array([(out * g)[c].sum()])
+
+
+def polonsky_keer(h, dx, dy, e_star, load, tol, max_iter=5000):
+    """Plain Polonsky–Keer CG (Wear 231, 1999) in numpy, load control: the oracle of the grid solver.
+
+    Independent of tcontact's transforms and kernels: the Love coefficients of every offset
+    (|o| < n) go into a (2ny, 2nx) array in wrap-around order, zero at the unused offset −n,
+    and the linear convolution is numpy's rfft2/irfft2 of the zero-padded field.
+    Returns pressure (ny, nx) [Pa] and iterations.
+    """
+    from tcontact.halfspace.influence import love_influence
+
+    ny, nx = h.shape
+    oy = np.arange(2 * ny)
+    oy = np.where(oy < ny, oy, oy - 2 * ny)
+    ox = np.arange(2 * nx)
+    ox = np.where(ox < nx, ox, ox - 2 * nx)
+    k = love_influence(ox[None, :] * dx, oy[:, None] * dy, dx, dy)
+    k[ny, :] = 0.0
+    k[:, nx] = 0.0
+    k_hat = np.fft.rfft2(k) / e_star
+
+    def conv(f):
+        return np.fft.irfft2(np.fft.rfft2(f, s=k.shape) * k_hat, s=k.shape)[:ny, :nx]
+
+    area = dx * dy
+    p = np.full(h.shape, load / (h.size * area))
+    t = np.zeros_like(p)
+    g_old, conjugate = 1.0, False
+    for it in range(1, max_iter + 1):  # noqa: B007 (returned after the loop)
+        c = p > 0
+        g = conv(p) + h
+        g -= g[c].mean()
+        g_norm = np.dot(g[c], g[c])
+        t = np.where(c, g + (g_norm / g_old if conjugate else 0.0) * t, 0.0)
+        g_old = g_norm
+        r = conv(t)
+        r -= r[c].mean()
+        tau = np.dot(g[c], t[c]) / np.dot(r[c], t[c])
+        p_old = p
+        p = np.where(c, np.maximum(p - tau * t, 0.0), 0.0)
+        overlap = ~c & (g < 0)
+        conjugate = not overlap.any()
+        p[overlap] = -tau * g[overlap]
+        p *= load / (p.sum() * area)
+        if np.abs(p - p_old).sum() / p.sum() < tol:
+            break
+    return p, it

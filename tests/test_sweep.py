@@ -16,11 +16,10 @@ import pytest
 
 from tcontact.errors import InvalidInputError
 from tcontact.normal.hertz import hertz_exact
-from tcontact.sweep import Case, GridSpec, StudyStore, parse_values, run_case, run_study, study_from_mapping
+from tcontact.sweep import Case, GridSpec, StudyStore, run_case, run_study, study_from_mapping
 from tcontact.sweep.folder import StudyFolderError
 from tcontact.sweep.store import atomic_write_bytes
 from tcontact.sweep.study import load_study
-from tcontact.units import parse_force, parse_length
 
 #: Columns that legitimately differ between two runs of the same case.
 RUN_DEPENDENT = {"worker", "case_wall_s", "solver_wall_s"}
@@ -47,28 +46,40 @@ def quad_study(**over):
 # --- definitions -----------------------------------------------------------------------------
 
 
-def test_range_includes_stop_and_exact_zero():
-    shifts = parse_values("-10:10:0.5", parse_length, "shift")
-    assert len(shifts) == 41
-    assert shifts[0] == -0.01 and shifts[-1] == 0.01
-    assert 0.0 in shifts and 0.0045 in shifts
-    assert np.allclose(np.diff(shifts), 0.0005, rtol=0, atol=1e-15)
-
-
-def test_lists_mix_units_and_ranges():
-    loads = parse_values(["60kN", "1e5N,120000"], parse_force, "load")
-    assert loads == (60e3, 100e3, 120e3)
-    assert parse_values("1:2:0.5,4", parse_length, "x") == (0.001, 0.0015, 0.002, 0.004)
+def test_study_ranges_are_exact_decimal_steps():
+    """The study reads its ranges with tcontact.units.parse_values: exact decimal steps."""
+    study = study_from_mapping({"sweep": {"load": ["60kN", "1e5N,120000"], "shift": "-1:1:0.1"}})
+    # -1:1:0.1 mm in decimal arithmetic: 21 shifts, -0.4 mm exactly (not -0.3999999999999999).
+    assert len(study.shifts) == 21 and study.shifts[0] == -0.001 and study.shifts[-1] == 0.001
+    assert -0.0004 in study.shifts and 0.0 in study.shifts
+    assert study.loads == (60e3, 100e3, 120e3)
+    study = study_from_mapping({"sweep": {"load": 1e5, "rx": [300, "400:500:100"], "ry": 300}})
+    assert study.rx == (0.3, 0.4, 0.5)
 
 
 @pytest.mark.parametrize(
     "text, fragment",
-    [("1:0:0.5", "stop >= start"), ("0:1:0", "step > 0"), ("0:1", "start:stop:step"),
+    [("1:0:0.5", "STOP >= START"), ("0:1:0", "step > 0"), ("0:1", "START:STOP:STEP"),
      ("1,1", "repeated"), ("5furlong", "unit"), ("0:1e9:1e-9", "more than")],
 )
 def test_bad_values_name_the_rule(text, fragment):
     with pytest.raises(InvalidInputError, match=fragment):
-        parse_values(text, parse_length, "shift")
+        study_from_mapping({"sweep": {"load": "1kN", "shift": text}})
+
+
+def test_strip_count_is_a_case_input_of_the_strip_methods_only():
+    study = study_from_mapping({"sweep": {"load": "1kN", "rx": 300, "ry": 300, "method": "hertz,strip,kp"},
+                                "strip": {"strips": 11}})
+    by = {c.method: c for c in study.cases()}
+    assert by["strip"].strips == 11 and by["kp"].strips == 11
+    plain = {m: Case(method=m, load=1e3, rx=0.3, ry=0.3) for m in ("hertz", "strip")}
+    assert by["hertz"].case_id == plain["hertz"].case_id  # Hertz has no strips
+    assert by["strip"].case_id != plain["strip"].case_id
+    # The count reaches the method: the stored row says 11 strips, the default says 31.
+    assert run_case(by["strip"]).rows[0]["strips"] == 11
+    assert run_case(plain["strip"]).rows[0]["strips"] == 31
+    with pytest.raises(InvalidInputError, match="strips"):
+        study_from_mapping({"sweep": {"load": "1kN", "rx": 300, "ry": 300}, "strip": {"strips": 2}})
 
 
 @pytest.mark.parametrize(
@@ -141,6 +152,25 @@ def test_run_case_grid_matches_hertz_and_stores_the_field(e_star):
     assert p.sum() * dx * dy == pytest.approx(1e5, rel=1e-9)
 
 
+def test_study_columns_are_the_result_record_keys():
+    """Every key of result_record is a study column (pairs split into x and y), nothing else."""
+    from tcontact.results import RECORD_FIELDS, result_record
+    from tcontact.sweep.cases import solve_case
+    from tcontact.sweep.columns import RESULT_ROW_COLUMNS
+
+    res = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))
+    record = result_record(solve_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))[0][0])
+    assert list(record) == [k for k, _ in RECORD_FIELDS]
+    (row,) = res.rows
+    names = [n for n, _ in RESULT_ROW_COLUMNS]
+    assert {"centroid_x_mm", "centroid_y_mm", "cells_x", "cells_y", "solver_wall_s"} <= set(names)
+    assert set(names) <= set(row)
+    assert (row["cells_x"], row["cells_y"]) == tuple(record["cells"])
+    from tcontact.sweep.store import rows_table
+
+    assert set(rows_table([row]).column_names) >= set(names)
+
+
 def test_a_failing_case_is_recorded_not_raised():
     unconverged = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=40, max_iterations=2)))
     (row,) = unconverged.rows
@@ -200,6 +230,31 @@ def test_resume_computes_only_missing_cases_and_failures_do_not_stop(tmp_path):
     assert len(second.failed) == 6
     third = run_study(full, tmp_path, executor="inline", progress=False)
     assert third.computed == [] and third.skipped == len(full.cases())
+    # A resumed study reports the failed cases it holds, not only those it computed.
+    assert third.failed == [] and sorted(third.failed_stored) == sorted(second.failed)
+
+
+def test_cli_resumed_study_exits_5_for_the_failed_cases_it_holds(tmp_path, capsys):
+    from tcontact.cli import main
+
+    args = ["sweep", "--rx", "300", "--ry", "300", "--load", "100kN", "--method", "hertz,grid", "--cells", "32",
+            "--max-iter", "3", "--out", str(tmp_path), "--inline", "--quiet", "--no-plots"]
+    assert main(args) == 5
+    assert "1 stored cases failed (1 of them computed by this run)" in capsys.readouterr().err
+    assert main(args) == 5
+    assert "1 stored cases failed (0 of them computed by this run)" in capsys.readouterr().err
+
+
+def test_python_floor_and_toml_reader_agree():
+    """study files are read with tomllib (Python >= 3.11) or tomli: pyproject says which."""
+    from tcontact.sweep.study import tomllib  # tomllib or tomli, as the package reads study files
+
+    project = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]
+    floor = project["requires-python"]
+    if floor.startswith(">=3.1") and int(floor[len(">=3."):]) >= 11:
+        return
+    assert any(d.replace(" ", "").startswith("tomli") and "python_version<'3.11'" in d.replace(" ", "")
+               for d in project["dependencies"]), project["dependencies"]
 
 
 def test_local_pool_gives_the_numbers_of_this_process(tmp_path):
@@ -236,9 +291,10 @@ def test_cli_sweep_writes_tables_fields_and_plots(tmp_path, capsys):
 
     schema = rr.chunk.RrdReader(str(tmp_path / "study.rrd")).store().schema()
     timelines = {str(c) for c in schema.index_columns()}
-    assert any("load_N" in t for t in timelines) and any("rx_um" in t for t in timelines)
+    # The recording runs along r_x (µm); the load makes the groups (tcontact.sweep.recording).
+    assert any("rx_um" in t for t in timelines) and not any("load_N" in t for t in timelines)
     entities = set(schema.entity_paths())
-    assert {"/sweep/p_max_MPa/grid_60kN", "/sweep/p_max_MPa/hertz_rx400mm"} <= entities
+    assert {"/study/p_max_MPa/grid/60kN", "/study/p_max_MPa/hertz/100kN"} <= entities
     assert "12/12 cases stored" in proc.stderr
     table = pq.read_table(out / "results.parquet")
     assert table.num_rows == 12
@@ -246,7 +302,9 @@ def test_cli_sweep_writes_tables_fields_and_plots(tmp_path, capsys):
     assert len(csv_lines) == 13 and "p_max_MPa" in csv_lines[0]
     assert len(list((out / "fields").glob("*.npz"))) == 6  # the grid cases
     plots = {p.name for p in (out / "plots").glob("*.png")}
-    assert {"p_max_MPa.png", "area_mm2.png", "overview.png"} <= plots
+    # x axis rx; one Figs. 18-21 figure and one gallery of the grid per load, diagnostics apart.
+    assert {"axes_pmax_60kN.png", "axes_pmax_100kN.png", "patches_grid_60kN.png", "area_force.png",
+            "diagnostics.png"} <= plots
     # Hertz p_max grows with the load as Q^(1/3) for every rx.
     rows = [r for r in table.to_pylist() if r["method"] == "hertz"]
     for rx in (300.0, 400.0, 500.0):
@@ -258,6 +316,53 @@ def test_cli_sweep_writes_tables_fields_and_plots(tmp_path, capsys):
     assert main(["sweep", "--rx", "300:500:100", "--ry", "300", "--load", "60kN,100kN", "--method",
                  "hertz,grid", "--cells", "40", "--out", str(out), "--inline", "--quiet"]) == 0
     assert "12 already there, 0 computed" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "option, value, changed",
+    [("--shift", "-1:1:1", lambda s: s.shifts == (-0.001, 0.0, 0.001)),
+     ("--load", "60kN", lambda s: s.loads == (60e3,)),
+     ("--method", "hertz,kp", lambda s: s.methods == ("hertz", "kp")),
+     ("--wheel", str(Path(__file__).parent / "data" / "MBench_S1002_v3.prw"),
+      lambda s: s.wheels[0].endswith("MBench_S1002_v3.prw")),
+     ("--rail", "60E2", lambda s: s.rails == ("60E2",)),
+     ("--name", "mine", lambda s: s.name == "mine"),
+     ("--inclination", "1/20", lambda s: dict(s.installation).get("inclination") == 0.05),
+     ("--young", "2e5MPa", lambda s: s.material.young_modulus == 2e11),
+     ("--poisson", "0.3", lambda s: s.material.poisson_ratio == 0.3),
+     ("--cells", "64", lambda s: s.grid.cells == 64),
+     ("--cell", "0.1mm", lambda s: s.grid.cell == pytest.approx(1e-4)),
+     ("--tol", "1e-6", lambda s: s.grid.tolerance == 1e-6),
+     ("--max-iter", "50", lambda s: s.grid.max_iterations == 50),
+     ("--strips", "21", lambda s: s.strips == 21 and {c.strips for c in s.cases()} == {21}),
+     ("--csv", None, lambda s: s.csv),
+     ("--no-plots", None, lambda s: not s.plots)],
+)
+def test_every_study_option_reaches_the_study(tmp_path, option, value, changed):
+    """Each documented study option of `tcontact sweep` changes the study it runs."""
+    from tcontact.cli import build_parser
+    from tcontact.cli.sweep import _study
+
+    base = ["sweep", "--out", str(tmp_path), "--shift", "0", "--load", "100kN", "--method", "grid"]
+    argv = base + ([option] if value is None else [f"{option}={value}"])
+    if option in ("--shift", "--load", "--method"):
+        argv = [a for i, a in enumerate(argv) if not (a == option or (i and argv[i - 1] == option))]
+        argv += [f"{option}={value}"]
+    study = _study(build_parser().parse_args(argv))
+    assert changed(study)
+    assert not changed(_study(build_parser().parse_args(base)))
+
+
+def test_plots_option_overrides_the_study_file(tmp_path):
+    from tcontact.cli import build_parser
+    from tcontact.cli.sweep import _study
+
+    path = tmp_path / "s.toml"
+    path.write_text('[sweep]\nload = "100kN"\nrx = 300\nry = 300\n[output]\nplots = false\n')
+    assert not _study(build_parser().parse_args(["sweep", str(path), "--out", str(tmp_path)])).plots
+    assert _study(build_parser().parse_args(["sweep", str(path), "--out", str(tmp_path), "--plots"])).plots
+    with pytest.raises(SystemExit):  # --plots with --no-plots: a usage error (exit 2)
+        build_parser().parse_args(["sweep", "--out", str(tmp_path), "--plots", "--no-plots"])
 
 
 def test_cli_rejects_bad_input_before_anything_runs(tmp_path):
@@ -324,7 +429,7 @@ def test_paper_study_wheel_rail_rows(tmp_path):
     for shift in (-10.0, 0.0, 10.0):
         # The patches' normal forces carry the wheel load vertically (1e-4 split tolerance).
         assert rows[(shift, 0)]["vertical_force_N"] == pytest.approx(1e5, rel=1e-3)
-    assert (tmp_path / "results.csv").is_file() and (tmp_path / "plots" / "p_max_MPa.png").is_file()
+    assert (tmp_path / "results.csv").is_file() and (tmp_path / "plots" / "axes_pmax.png").is_file()
 
 
 def test_grouping_puts_iterative_cases_first_one_per_task():

@@ -26,7 +26,7 @@ EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141
 
 #: Subcommand modules, in the order they appear in ``tcontact --help``.
-SUBCOMMANDS = ["hertz", "solve", "demo", "view", "sweep", "geometry", "compare", "wheelset"]
+SUBCOMMANDS = ["hertz", "solve", "demo", "view", "sweep", "geometry", "profiles", "compare", "wheelset"]
 
 # A value that starts with '-' but is a number, a range or a list of them, with or without
 # a unit: -2, -2mm, -.5, -1e-3, -10:10:1, -2:2:0.5mm, -5,0,5, -5kN, -inf, -nan.

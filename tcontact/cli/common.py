@@ -53,17 +53,36 @@ def failure_status(current: int, exc: Exception) -> int:
 def add_material_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--young", default="2.1e5MPa", help="Young's modulus of both bodies (default 2.1e5 MPa)")
     p.add_argument("--poisson", default="0.277", help="Poisson's ratio of both bodies (default 0.277)")
+    for body in ("wheel", "rail"):
+        p.add_argument(f"--{body}-young", default=None, help=f"Young's modulus of the {body} (body 1 / 2; default --young)")
+        p.add_argument(f"--{body}-poisson", default=None, help=f"Poisson's ratio of the {body} (default --poisson)")
+
+
+def materials_from(args: argparse.Namespace) -> tuple[Material, Material]:
+    """(wheel, rail) materials from --young/--poisson and the per-body --wheel-*/--rail-* options.
+
+    For a quadratic gap the wheel is body 1 and the rail body 2.
+    """
+    out = []
+    for body in ("wheel", "rail"):
+        young_text = getattr(args, f"{body}_young", None)
+        poisson_text = getattr(args, f"{body}_poisson", None)
+        option_e = f"--{body}-young" if young_text is not None else "--young"
+        option_nu = f"--{body}-poisson" if poisson_text is not None else "--poisson"
+        young_text = args.young if young_text is None else young_text
+        poisson_text = args.poisson if poisson_text is None else poisson_text
+        nu = si(poisson_text, "ratio", option_nu)
+        young = positive(young_text, "stress", option_e)
+        try:
+            out.append(Material(young_modulus=young, poisson_ratio=nu))
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"{exc} ({option_e} {young_text}, {option_nu} {poisson_text})") from exc
+    return out[0], out[1]
 
 
 def contact_modulus(args: argparse.Namespace) -> float:
-    """E* [Pa] from --young and --poisson (same material for both bodies)."""
-    nu = si(args.poisson, "ratio", "--poisson")
-    young = positive(args.young, "stress", "--young")
-    try:
-        material = Material(young_modulus=young, poisson_ratio=nu)
-    except InvalidInputError as exc:
-        raise InvalidInputError(f"{exc} (--young {args.young}, --poisson {args.poisson})") from exc
-    return combined_modulus(material, material)
+    """E* [Pa] from the wheel and rail materials (:func:`materials_from`)."""
+    return combined_modulus(*materials_from(args))
 
 
 def check_output_file(path: str, what: str) -> Path:
@@ -149,3 +168,14 @@ def format_table(rows: Sequence[dict], columns: Sequence[tuple[str, str, str]]) 
     out.append("  ".join("-" * w for w in widths))
     out += ["  ".join(c.rjust(w) for c, w in zip(line, widths)) for line in cells]
     return "\n".join(out)
+
+
+#: Defaults of the wheel/rail options, applied where the option was not given (so that a
+#: given option can be told from a default one, e.g. to refuse it on a quadratic gap).
+WHEEL_RAIL_DEFAULTS = {"wheel_radius": "460", "inclination": "1/40", "roll": "0", "gauge": "1435"}
+
+
+def option(args: argparse.Namespace, name: str) -> str:
+    """The text of a wheel/rail option as given, else its default (:data:`WHEEL_RAIL_DEFAULTS`)."""
+    value = getattr(args, name, None)
+    return WHEEL_RAIL_DEFAULTS[name] if value is None else value

@@ -21,7 +21,9 @@ from ..geometry.gap import solve_wheel_rail
 from ..results import RESULT_COLUMNS
 from ..subsurface import SUBSURFACE_COLUMNS, parse_depths, subsurface_record
 from ..units import parse_quantity, parse_ratio, parse_values
-from .common import failure_status, format_table, mark_unconverged, print_json
+from .common import failure_status, format_table, mark_unconverged, option, print_json
+from .outputs import record_and_write_wheel_rail
+from .profile_options import add_profile_arguments, profiles_from_args
 
 COLUMNS = [
     ("shift_mm", "shift [mm]", "+.2f"),
@@ -39,7 +41,6 @@ COLUMNS = [
 
 #: Defaults of the wheel/rail options (railway units as typed on the command line). The
 #: options themselves default to None, so that a quadratic solve can refuse them when given.
-WHEEL_RAIL_DEFAULTS = {"wheel_radius": "460", "inclination": "1/40", "roll": "0", "gauge": "1435"}
 #: The wheel/rail-only options of ``tcontact solve``: (attribute, option).
 WHEEL_RAIL_ONLY = (
     ("shift", "--shift"),
@@ -63,17 +64,7 @@ def add_wheel_rail_arguments(p: argparse.ArgumentParser, *, shift_help: str) -> 
     p.add_argument("--inclination", help="rail inclination (default 1/40)")
     p.add_argument("--roll", help="wheel roll angle, bare number in rad (or mrad, deg), + lifts the field side (default 0)")
     p.add_argument("--gauge", help="track gauge at 14 mm below the top (default 1435 mm)")
-    p.add_argument(
-        "--rail-file-inclination",
-        default=None,
-        help="a rail file stored inclined (e.g. 1/40 for CONTACT's MBench .prr): un-incline it on reading",
-    )
-
-
-def option(args: argparse.Namespace, name: str) -> str:
-    """The text of a wheel/rail option as given, else its default (:data:`WHEEL_RAIL_DEFAULTS`)."""
-    value = getattr(args, name, None)
-    return WHEEL_RAIL_DEFAULTS[name] if value is None else value
+    add_profile_arguments(p)
 
 
 def profile_path_check(text: str, what: str) -> None:
@@ -83,19 +74,12 @@ def profile_path_check(text: str, what: str) -> None:
 
 
 def profiles_from(args: argparse.Namespace):
-    """(wheel, rail) profiles from --wheel/--rail."""
-    from ..geometry.readers import load_profile
-
-    if not args.wheel or not args.rail:
-        raise InvalidInputError("give both --wheel and --rail (e.g. --wheel s1002 --rail uic60)")
-    profile_path_check(args.wheel, "--wheel")
-    profile_path_check(args.rail, "--rail")
-    wheel = load_profile(args.wheel, "wheel")
-    rail_options = {}
-    if args.rail_file_inclination:
-        rail_options["inclination"] = parse_ratio(args.rail_file_inclination, "--rail-file-inclination")
-    rail = load_profile(args.rail, "rail", **rail_options)
-    return wheel, rail
+    """(wheel, rail) profiles from --wheel/--rail and their profile-file options."""
+    if args.wheel:
+        profile_path_check(args.wheel, "--wheel")
+    if args.rail:
+        profile_path_check(args.rail, "--rail")
+    return profiles_from_args(args)
 
 
 def installation_from(args: argparse.Namespace, shift: float = 0.0):
@@ -172,6 +156,7 @@ SOLVE_COLUMNS = [
     ("contact_angle_deg", "γ [°]", ".2f"),
     ("normal_force_N", "N [N]", ".6g"),
     *RESULT_COLUMNS[1:],
+    ("curvature_trusted", "radii ok", ""),
 ]
 
 
@@ -222,6 +207,7 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings,
     settings = replace(settings, allow_unconverged=True)
     rows = []
     status = 0
+    solved = []
     for method in methods:
         try:
             with warnings.catch_warnings():
@@ -251,8 +237,11 @@ def run_wheel_rail_solve(args: argparse.Namespace, methods: list[str], settings,
             for row, patch_result in zip(records, result.results):
                 row.update(subsurface_record(patch_result, parse_depths(args.depth), float(args.poisson)))
         rows += records
+        solved.append(result)
     extra = list(SUBSURFACE_COLUMNS) if getattr(args, "subsurface", False) else []
     print_wheel_rail_rows(rows, args.json, SOLVE_COLUMNS + extra)
+    # --rrd/--connect/--serve and --png/--fields (tcontact.cli.outputs).
+    record_and_write_wheel_rail(args, solved, shift=shift, load=load, methods=methods)
     return status
 
 

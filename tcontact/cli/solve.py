@@ -28,7 +28,6 @@ from ..viz.recording import (
     add_recording_arguments,
     problem_inputs,
     recording_from_args,
-    recording_requested,
 )
 from .common import (
     BARE_UNITS,
@@ -42,6 +41,7 @@ from .common import (
     print_json,
 )
 from .geometry import add_wheel_rail_solve_arguments, refuse_wheel_rail_options, run_wheel_rail_solve
+from .outputs import add_output_arguments, case_title, check_output_arguments, write_outputs
 
 COLUMNS = [("method", "method", ""), *RESULT_COLUMNS]
 
@@ -98,6 +98,7 @@ def add_parser(subparsers) -> None:
     )
     p.add_argument("--depth", help="depths below the surface for --subsurface (default 0:10:0.25mm)")
     add_recording_arguments(p)
+    add_output_arguments(p)
     add_wheel_rail_solve_arguments(p)
     p.set_defaults(run=run)
 
@@ -159,12 +160,11 @@ def run(args: argparse.Namespace) -> int:
     strips = strip_options(args)
     if args.rrd:
         check_output_file(args.rrd, "--rrd")
+    check_output_arguments(args)
     if args.wheel or args.rail:
         refuse_wheel_rail_options(args, quadratic=False)
         if parse_tangential_request(args.creepage, args.spin, args.friction, args.tangential) is not None:
             raise UsageError("--creepage, --spin, --friction and --tangential work with --rx/--ry only, not --wheel/--rail")
-        if recording_requested(args):
-            raise UsageError("--rrd, --connect and --serve record quadratic problems only, not --wheel/--rail")
         # Wheel/rail geometry (tcontact.cli.geometry): one result per contact patch.
         return run_wheel_rail_solve(args, methods, settings, strips)
     refuse_wheel_rail_options(args, quadratic=True)
@@ -216,6 +216,8 @@ def solve_quadratic(args: argparse.Namespace, problem: NormalProblem, methods: l
         # Print before leaving the block: --serve keeps serving there.
         extra = (list(SUBSURFACE_COLUMNS) if args.subsurface else []) + (list(TANGENTIAL_COLUMNS) if tangential else [])
         print_rows(rows, args.json, COLUMNS + extra)
+    write_outputs(args, [[(r.method, r) for r in recorder.results]],
+                  title=case_title(problem_inputs(problem), methods))
     return status
 
 

@@ -17,6 +17,10 @@ import argparse
 import sys
 
 from ..errors import InvalidInputError
+from ..sweep.execute import run_study
+from ..sweep.study import load_study, study_from_mapping
+from ..viz.recording import add_recording_arguments, recording_from_args
+from .profile_options import add_profile_arguments, profile_overrides
 
 EXIT_CASES_FAILED = 5
 EXIT_INTERRUPTED = 130
@@ -42,17 +46,25 @@ def add_parser(subparsers) -> None:
     g.add_argument("--rx", help="quadratic gap: relative radii along x, e.g. 300:600:100 (mm)")
     g.add_argument("--ry", help="quadratic gap: relative radii along y (mm)")
     g.add_argument("--name", help="study name (plot titles)")
+    add_profile_arguments(p)
     s = p.add_argument_group("settings")
     s.add_argument("--inclination", help="rail inclination, e.g. 1/40")
     s.add_argument("--young", help="Young's modulus of both bodies (default 2.1e5 MPa)")
     s.add_argument("--poisson", help="Poisson's ratio of both bodies (default 0.277)")
+    for body in ("wheel", "rail"):
+        s.add_argument(f"--{body}-young", help=f"Young's modulus of the {body} (default --young)")
+        s.add_argument(f"--{body}-poisson", help=f"Poisson's ratio of the {body} (default --poisson)")
     s.add_argument("--cells", help="grid cells along the longer side of the window")
     s.add_argument("--cell", help="grid cell size, e.g. 0.1mm")
     s.add_argument("--tol", help="grid stopping tolerance (default 1e-8)")
     s.add_argument("--max-iter", help="grid iteration limit (default 2000)")
+    s.add_argument("--strips", help="strips of the strip, kp and kpec methods (default 31, 61, 61)")
     o = p.add_argument_group("output")
     o.add_argument("--csv", action="store_true", default=None, help="also write results.csv")
-    o.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
+    plots = o.add_mutually_exclusive_group()
+    plots.add_argument("--plots", action="store_true",
+                       help="write the report plots into OUT/plots (the default; overrides plots = false of a study file)")
+    plots.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
     o.add_argument("--quiet", action="store_true", help="no progress bar")
     o.add_argument(
         "--overwrite",
@@ -66,12 +78,7 @@ def add_parser(subparsers) -> None:
     ex.add_argument("--workers", type=int, help="start a local Dask cluster of N worker processes")
     ex.add_argument("--inline", action="store_true", help="run every case in this process")
     e.add_argument("--chunk", type=int, help="cases per task (default: automatic)")
-    try:
-        from ..viz.recording import add_recording_arguments
-    except ImportError:  # viz not installed: no recording options
-        pass
-    else:
-        add_recording_arguments(p)
+    add_recording_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -83,15 +90,21 @@ def overrides_from(args: argparse.Namespace) -> dict:
         out["name"] = args.name
     if args.inclination is not None:
         out["installation"] = {"inclination": args.inclination}
-    material = {"young": args.young, "poisson": args.poisson}
+    out.update(profile_overrides(args))  # [wheel_profile] / [rail_profile]
+    material = {"young": args.young, "poisson": args.poisson, "wheel_young": args.wheel_young,
+                "wheel_poisson": args.wheel_poisson, "rail_young": args.rail_young, "rail_poisson": args.rail_poisson}
     out["material"] = {k: v for k, v in material.items() if v is not None}
     grid = {"cells": args.cells, "cell": args.cell, "tolerance": args.tol, "max_iterations": args.max_iter}
     out["grid"] = {k: v for k, v in grid.items() if v is not None}
+    if args.strips is not None:
+        out["strip"] = {"strips": args.strips}
     output = {}
     if args.csv:
         output["csv"] = True
     if args.no_plots:
         output["plots"] = False
+    if args.plots:
+        output["plots"] = True
     out["output"] = output
     return {k: v for k, v in out.items() if v != {}}
 
@@ -106,8 +119,6 @@ def _check_counts(args: argparse.Namespace) -> None:
 
 
 def _study(args: argparse.Namespace):
-    from ..sweep.study import load_study, study_from_mapping
-
     overrides = overrides_from(args)
     if args.study:
         return load_study(args.study, overrides)
@@ -116,8 +127,6 @@ def _study(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..sweep.execute import run_study
-
     _check_counts(args)
     study = _study(args)
     executor = "inline" if args.inline else "dask" if (args.scheduler or args.workers) else "local"
@@ -140,25 +149,50 @@ def run(args: argparse.Namespace) -> int:
     done = report.skipped + len(report.computed)
     print(
         f"{done}/{report.total} cases stored ({report.skipped} already there, {len(report.computed)} "
-        f"computed, {len(report.failed)} failed, {report.lost} lost) in {report.wall_s:.1f} s"
+        f"computed, {report.lost} lost) in {report.wall_s:.1f} s"
         + (f" on {report.executor}" if report.executor else ""),
         file=sys.stderr,
     )
+    if report.failed_stored:
+        print(
+            f"{len(report.failed_stored)} stored cases failed ({len(report.failed)} of them computed by this run): "
+            "their rows say why (status, error)",
+            file=sys.stderr,
+        )
     print(f"results: {report.out_dir / 'results.parquet'}", file=sys.stderr)
+    print_curvature_flags(report.out_dir / "results.parquet")
     if report.interrupted:
         print("interrupted: run the same command again to compute the missing cases", file=sys.stderr)
         return EXIT_INTERRUPTED
     if report.lost:
         print("some cases were lost to worker failures: run the same command again", file=sys.stderr)
         return EXIT_CASES_FAILED
-    return EXIT_CASES_FAILED if report.failed else 0
+    return EXIT_CASES_FAILED if report.failed_stored else 0
+
+
+def print_curvature_flags(path) -> None:
+    """Say on stderr how many rows rest on a curvature flagged as not trustworthy."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    if not path.is_file():
+        return
+    from ..geometry.trust import CURVATURE_METHODS
+
+    table = pq.read_table(path, columns=["method", "curvature_trusted"])
+    bad = pc.and_(pc.equal(table["curvature_trusted"], False),
+                  pc.is_in(table["method"], value_set=pa.array(sorted(CURVATURE_METHODS))))
+    methods = sorted(set(pc.filter(table["method"], bad).to_pylist()))
+    flagged = len(pc.filter(table["method"], bad))
+    if flagged:
+        print(
+            f"FLAGGED: {flagged} row(s) ({', '.join(methods)}) rest on a profile curvature that is not "
+            "trustworthy (curvature_trusted = false; the warnings column says where); the grid and "
+            "strip rows use the gap itself",
+            file=sys.stderr,
+        )
 
 
 def _recording(args: argparse.Namespace):
-    import contextlib
-
-    try:
-        from ..viz.recording import recording_from_args
-    except ImportError:
-        return contextlib.nullcontext(None)
     return recording_from_args(args, application_id="tcontact-sweep")

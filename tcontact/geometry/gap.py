@@ -35,14 +35,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from ..errors import InvalidInputError, NoContactError, require_finite_positive
+from ..errors import InvalidInputError, NoContactError, NotConvergedError, require_finite_positive
 from ..gaps import Window
+from ..normal.grid import GridSettings, solve_grid
 from ..normal.hertz import hertz_exact
-from ..normal.methods import NormalProblem
-from ..results import ContactResult
+from ..normal.methods import NormalProblem, solve
+from ..results import ContactResult, result_record
 from .installation import Installation
 from .profiles import MM, Profile
 from .search import ContactPoint, ContactSearch, contact_search
+from .trust import warn_untrusted_curvature
 
 #: Sampling step of the profiles along their own y when building a gap table [m].
 TABLE_STEP = 2e-6
@@ -453,8 +455,6 @@ class WheelRailResult:
 
     def records(self) -> list[dict]:
         """One JSON-ready row per patch (result_record plus patch geometry), then the total."""
-        from ..results import result_record
-
         rows = []
         for p, r in zip(self.patches, self.results):
             row = {"patch": p.index}
@@ -466,6 +466,7 @@ class WheelRailResult:
                 rolling_radius_mm=p.point.rolling_radius / MM,
                 clearance_mm=p.point.clearance / MM,
                 points=len(p.points),
+                curvature_trusted=p.point.curvature_trusted,
             )
             rows.append(row)
         rows.append(
@@ -539,55 +540,57 @@ def solve_search(
 ) -> WheelRailResult:
     """Solve the patches of a contact search (any placement: :func:`solve_wheel_rail` or a
     wheelset's wheel); arguments as for :func:`solve_wheel_rail`."""
-    from ..normal.methods import solve
-
     load = require_finite_positive("wheel load", load, "N")
     patches = wheel_rail_patches(search, load, e_star, load_component=load_component)
     weights = _weights(patches, load_component)
     approach_h = _hertz_common_approach(patches, load, e_star, weights)
     active = [(p, w) for p, w in zip(patches, weights) if p.normal_approach(approach_h) > 0.0]
+    warn_untrusted_curvature(method, search.wheel.profile, search.rail.profile, [p.point for p, _ in active])
     grid_options = dict(options)
     if settings is not None:
         grid_options["settings"] = settings
 
     if method in _HERTZ_METHODS:
-        results = []
-        for p, _ in active:
-            force = p.hertz_force(p.normal_approach(approach_h), e_star)
-            problem = NormalProblem(gap=p.gap, e_star=e_star, load=force, curvatures=p.gap.curvatures)
-            res = solve(problem, method)
-            p.gap.check_patch(res)
-            results.append(res)
+        results = _solve_patches(active, approach_h, e_star, method, {}, {})
         return WheelRailResult(method, search, tuple(p for p, _ in active), tuple(results),
                                _vertical_approach(active, results, approach_h), load, load_component)
+    if method == "grid" and len(active) != 1:
+        return _grid_split(search, patches, weights, load, e_star, approach_h, grid_options, tolerance,
+                           max_iterations, load_component)
+    if method != "grid" and len(active) > 1:
+        warnings.warn(
+            f"method {method!r} has no approach control here: the load is split between the "
+            f"{len(active)} patches by their Hertz force laws",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    if method == "grid":
+        results = _solve_patches(active, approach_h, e_star, method, {method: grid_options}, grid_options)
+    else:
+        results = _solve_patches(active, approach_h, e_star, method, {}, options)
+    approach = _vertical_approach(active, results, approach_h)
+    if method == "grid":
+        others = [q for q in patches if q is not active[0][0] and q.normal_approach(approach) > 0.0]
+        if others:
+            # The grid approach reaches another patch that Hertz did not: share the load.
+            return _grid_split(search, patches, weights, load, e_star, approach, grid_options,
+                               tolerance, max_iterations, load_component)
+    return WheelRailResult(method, search, tuple(p for p, _ in active), tuple(results), approach,
+                           load, load_component)
 
-    if method != "grid" or len(active) == 1:
-        if method != "grid" and len(active) > 1:
-            warnings.warn(
-                f"method {method!r} has no approach control here: the load is split between the "
-                f"{len(active)} patches by their Hertz force laws",
-                RuntimeWarning,
-                stacklevel=2,
-            )
-        results = []
-        for p, _ in active:
-            force = p.hertz_force(p.normal_approach(approach_h), e_star)
-            problem = NormalProblem(gap=p.gap, e_star=e_star, load=force, curvatures=p.gap.curvatures,
-                                    options={method: grid_options} if method == "grid" else {})
-            res = solve(problem, method, **(grid_options if method == "grid" else options))
-            p.gap.check_patch(res)
-            results.append(res)
-        approach = _vertical_approach(active, results, approach_h)
-        if method == "grid" and len(active) == 1:
-            others = [q for q in patches if q is not active[0][0] and q.normal_approach(approach) > 0.0]
-            if others:
-                # The grid approach reaches another patch that Hertz did not: share the load.
-                return _grid_split(search, patches, weights, load, e_star, approach, grid_options,
-                                   tolerance, max_iterations, load_component)
-        return WheelRailResult(method, search, tuple(p for p, _ in active), tuple(results), approach,
-                               load, load_component)
-    return _grid_split(search, patches, weights, load, e_star, approach_h, grid_options, tolerance,
-                       max_iterations, load_component)
+
+def _solve_patches(active, approach: float, e_star: float, method: str, problem_options: dict,
+                   options: dict) -> list[ContactResult]:
+    """Each active patch solved load-controlled with its Hertz share of the common ``approach`` [m]."""
+    results = []
+    for p, _ in active:
+        force = p.hertz_force(p.normal_approach(approach), e_star)
+        problem = NormalProblem(gap=p.gap, e_star=e_star, load=force, curvatures=p.gap.curvatures,
+                                options=problem_options)
+        res = solve(problem, method, **options)
+        p.gap.check_patch(res)
+        results.append(res)
+    return results
 
 
 def _vertical_approach(active, results, fallback: float) -> float:
@@ -601,9 +604,6 @@ def _vertical_approach(active, results, fallback: float) -> float:
 def _grid_split(search, patches, weights, load, e_star, approach0, grid_options, tol, max_iter,
                 load_component) -> WheelRailResult:
     """1-D root search on the common vertical approach with approach-controlled grid solves."""
-    from ..errors import NotConvergedError
-    from ..normal.grid import GridSettings, solve_grid
-
     settings = grid_options.pop("settings", None) or GridSettings()
     # A fixed window per patch (sized for 1.5× the Hertz approach) keeps N_i(δ) smooth.
     windows = {}

@@ -18,7 +18,6 @@ import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
 from .. import backend
 from ..errors import (
@@ -30,13 +29,30 @@ from ..errors import (
 )
 from ..gaps import Gap, Window
 from ..halfspace.convolution import DCFFTConvolution
-from ..kernels import projection
 from ..results import ContactResult, Convergence, PressureField, summarize_field
 from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 
+#: Limits of one grid. Memory per fine grid of n = nx·ny cells, padded to about 4n
+#: (Ly ≈ 2ny, Lx ≈ 2nx): the solver's fields h, p, p_old, g, t, u, r, z (8 float64, 64 B/cell)
+#: and the float32 masked gap (4 B/cell); the cached kernel spectrum (float64, Ly × (Lx/2 + 1),
+#: ≈ 16 B/cell) and inverse spectrum (float32, ≈ 8 B/cell); one transform's temporaries, the
+#: padded row spectra (complex128 ≈ 32 B/cell, or complex64 for the preconditioner) and the
+#: ny × Lx inverse rows (float64, 16 B/cell): about 140 B per cell while iterating. Building
+#: the kernel spectrum briefly adds the padded kernel and its rfft2 (≈ 64 B/cell), and the
+#: coarse levels add their cached spectra and result fields (a quarter and a sixteenth of the
+#: fine grid's). Measured: peak RSS 343 MiB at 1024×771 against 175 MiB for the process at
+#: 64² (benchmarks/bench_floor.py), about 220 B per fine cell; so MAX_CELLS (4096², 16.8 M
+#: cells) needs an estimated 2.5–3.5 GiB, not measured.
 MAX_CELLS_PER_AXIS = 8192
 MAX_CELLS = 1 << 24
 MIN_CELLS_PER_AXIS = 4
+#: Stopping tolerance of the coarse levels of a multilevel start (or the fine one, if looser).
+#: Measured at 256²–1024² (Hertz 460/300, S1002/UIC60 +3 mm): 1e-6 saves 3–6 coarse iterations
+#: and leaves the fine result within 3e-10 p_max of a 1e-8 coarse start; 1e-4 saves 6–14 but
+#: moves it by up to 1.6e-6 p_max (benchmarks/RESULTS.md).
+COARSE_TOLERANCE = 1e-6
+#: Preconditioner names and the precision of their transform pair (None: no preconditioner).
+PRECONDITIONERS = {"fft": np.float64, "fft32": np.float32, "none": None}
 
 
 @dataclass(frozen=True)
@@ -62,9 +78,12 @@ class GridSettings:
             (default): as many levels (at most 3) as keep the coarsest grid at >= 96 cells
             along its shorter side — measured 29 → 12 fine-level iterations and 1.6× less
             time at 1024² on Hertz and S1002/UIC60 patches (benchmarks/bench_iterations.py).
-        preconditioner: "fft" (default): conjugate directions from the FFT-preconditioned
+        preconditioner: "fft32" (default): conjugate directions from the FFT-preconditioned
             gap (one more transform pair per iteration, about half the iterations at 256² and
-            fewer still on finer grids); "none": plain Polonsky–Keer.
+            fewer still on finer grids), that pair in single precision (the gap, the residual
+            and every sum stay float64; measured: the same iteration counts as "fft" and
+            pressures within 2e-12 p_max of it, 64²–512², benchmarks/RESULTS.md); "fft": the
+            same in double precision; "none": plain Polonsky–Keer.
     """
 
     cell: float | None = None
@@ -77,14 +96,16 @@ class GridSettings:
     default_cells_per_semi_axis: int = 24
     min_cells_across: int = 10
     allow_unconverged: bool = False
-    preconditioner: str = "fft"
+    preconditioner: str = "fft32"
     levels: int | None = None
 
     def __post_init__(self) -> None:
         if self.levels is not None and not (isinstance(self.levels, int) and 1 <= self.levels <= 6):
             raise InvalidInputError(f"levels = {self.levels!r} must be None (automatic) or an integer from 1 to 6")
-        if self.preconditioner not in ("fft", "none"):
-            raise InvalidInputError(f"preconditioner = {self.preconditioner!r} must be 'fft' or 'none'")
+        if self.preconditioner not in PRECONDITIONERS:
+            raise InvalidInputError(
+                f"preconditioner = {self.preconditioner!r} must be one of {', '.join(map(repr, PRECONDITIONERS))}"
+            )
         if self.cell is not None and self.cells is not None:
             raise InvalidInputError("give either a cell size or a number of cells, not both")
         if self.cell is not None:
@@ -168,13 +189,9 @@ def warm_up() -> None:
         return
     conv = DCFFTConvolution(4, 4, 1.0, 1.0, 1.0)
     h = np.linspace(0.0, 1.0, 16).reshape(4, 4)
-    solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2)
-    projection.update_displacement(h.copy(), h, 0.0, 1.0)  # only reached once the contact set is steady
+    for dtype in (np.float64, np.float32):  # the preconditioner's kernels compile once per precision
+        solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, preconditioner_dtype=dtype)
     _WARMED.add(arch)
-
-
-#: The former private name, still imported by ``tcontact.sweep.cases``.
-_warm_up = warm_up
 
 
 def automatic_levels(window: Window, dx: float, dy: float, coarsest: int = 96, most: int = 3) -> int:
@@ -186,13 +203,30 @@ def automatic_levels(window: Window, dx: float, dy: float, coarsest: int = 96, m
     return levels
 
 
+def _linear_weights(source: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For increasing ``source`` points: lower index, weight of the upper one, and inside-mask per target."""
+    i = np.clip(np.searchsorted(source, target, side="right") - 1, 0, source.size - 2)
+    w = (target - source[i]) / (source[i + 1] - source[i])
+    inside = (target >= source[0]) & (target <= source[-1])
+    return i, w, inside
+
+
 def interpolate_pressure(field: PressureField, grid: Grid) -> np.ndarray:
-    """Bilinear interpolation of ``field`` [Pa] onto the cell centres of ``grid``, 0 outside; (ny, nx)."""
+    """Bilinear interpolation of ``field`` [Pa] onto the cell centres of ``grid``, 0 outside; (ny, nx).
+
+    Separable on the regular grids: along y over the source columns, then along x; the same
+    values as ``scipy.interpolate.RegularGridInterpolator`` (linear, fill 0) to round-off, at
+    a fraction of its time (it built the full (ny·nx, 2) point list).
+    """
     if field.x.size < 2 or field.y.size < 2:
         return np.zeros(grid.shape)
-    interp = RegularGridInterpolator((field.y, field.x), field.pressure, bounds_error=False, fill_value=0.0)
-    yy, xx = np.meshgrid(grid.y, grid.x, indexing="ij")
-    return np.clip(interp((yy, xx)), 0.0, None)
+    iy, wy, in_y = _linear_weights(field.y, grid.y)
+    ix, wx, in_x = _linear_weights(field.x, grid.x)
+    source = field.pressure
+    rows = (1.0 - wy)[:, None] * source[iy] + wy[:, None] * source[iy + 1]
+    out = (1.0 - wx)[None, :] * rows[:, ix] + wx[None, :] * rows[:, ix + 1]
+    out *= in_y[:, None] & in_x[None, :]
+    return np.clip(out, 0.0, None, out=out)
 
 
 def _touches_edge(mask: np.ndarray) -> bool:
@@ -212,13 +246,16 @@ def _checked_control(e_star: float, load: float | None, approach: float | None) 
 def _multilevel_start(gap, e_star, load, approach, window, dx, dy, settings, levels, arch) -> PressureField | None:
     """The pressure of a solve on cells of 2dx × 2dy (itself started recursively), or None.
 
+    The coarse solve stops at :data:`COARSE_TOLERANCE`: it only has to be a good start.
+
     None where that grid would have fewer than 16 cells a side or its solve fails: the fine
     level then starts from its default.
     """
     nx, ny = round(window.width / (2 * dx)), round(window.height / (2 * dy))
     if min(nx, ny) < 16:
         return None
-    coarse_settings = replace(settings, cell=None, cells=(nx, ny), levels=levels - 1, allow_unconverged=True)
+    coarse_settings = replace(settings, cell=None, cells=(nx, ny), levels=levels - 1, allow_unconverged=True,
+                              tolerance=max(settings.tolerance, COARSE_TOLERANCE))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
@@ -253,7 +290,8 @@ def _solve_enlarging(gap, e_star, load, approach, window, dx, dy, settings, call
         state = solve_constrained(
             h, conv, grid.dx * grid.dy, e_star, load=load, approach=approach, tol=settings.tolerance,
             max_iter=settings.max_iterations, callback=callback,
-            precondition=settings.preconditioner == "fft", p_init=p_init,
+            precondition=settings.preconditioner != "none",
+            preconditioner_dtype=PRECONDITIONERS[settings.preconditioner] or np.float64, p_init=p_init,
         )
         solve_time = time.perf_counter() - solve_start
         mask = state.pressure > 0.0
