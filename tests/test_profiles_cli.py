@@ -1,6 +1,8 @@
 """Profile options on the command line, the study tables, and ``tcontact profiles``."""
 
+import shutil
 import warnings
+from pathlib import Path
 
 import pytest
 from worn_profiles import worn_points, write_csv, write_miniprof
@@ -70,6 +72,10 @@ def test_profiles_command_refuses_conicity_without_the_range(capsys):
 
 
 def test_study_profile_tables(tmp_path):
+    # The files must exist: a study reads every profile before its first case.
+    root = Path(__file__).resolve().parents[1]
+    shutil.copy(root / "docs" / "data" / "worn_s1002.whl", tmp_path / "worn.whl")
+    shutil.copy(root / "tests" / "data" / "uic60.csv", tmp_path / "rail.csv")
     base = {"sweep": {"shift": "0", "load": "80kN", "wheel": "worn.whl", "rail": "rail.csv"}}
     study = study_from_mapping({**base, "wheel_profile": {"smoothing": "0.5", "crop": "-60:55"},
                                 "rail_profile": {"file_inclination": "0"}}, tmp_path)
