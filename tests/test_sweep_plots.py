@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 from tcontact.viz.report import pressure_figure
+from tcontact.viz.style import Y_LABEL
 
 from tcontact.results import ContactResult, PatchSummary, PressureField
 from tcontact.sweep.cases import CaseResult, input_columns
@@ -101,7 +102,7 @@ def report_colormap() -> str:
     return image.get_cmap().name
 
 
-def test_patch_gallery_one_scale_covering_p_max_x_right_y_up(study_folder):
+def test_patch_gallery_one_scale_covering_p_max_x_right_y_down(study_folder):
     study, store, table = study_folder
     figures = study_figures(table, study, store)
     fig = figures["patches_grid_100kN.png"]
@@ -113,14 +114,15 @@ def test_patch_gallery_one_scale_covering_p_max_x_right_y_up(study_folder):
         (image,) = ax.get_images()
         assert image.get_clim() == (0.0, pytest.approx(highest))  # one scale, covering the page's p_max
         assert image.get_cmap().name == reference_cmap
-        assert image.origin == "lower"  # y up
         x0, x1, y0, y1 = image.get_extent()
-        assert x1 > x0 and y1 > y0  # x to the right, y up
+        assert x1 > x0 and y1 > y0  # rows in increasing y
         # One length scale: every map is shown whole, inside the largest window (the first
         # drawn, at -1 mm; imshow alone would leave the shared axes at the last, smallest one).
         a = semi_axis_x("grid", 100e3, -1.0)
         assert ax.get_xlim() == pytest.approx((-a - a / 20, a + a / 20))
-        assert ax.get_ylim() == pytest.approx((-2 * a - a / 20, 2 * a + a / 20))
+        # y downwards on the page, as in every patch figure and rerun view (tcontact.viz.style).
+        assert ax.get_ylim() == pytest.approx((2 * a + a / 20, -2 * a - a / 20))
+    assert maps[0].get_ylabel() == Y_LABEL and "down" in Y_LABEL
     # The failed 60 kN, 0 mm case leaves its map out.
     assert len([ax for ax in figures["patches_grid_60kN.png"].axes if ax.get_images()]) == 2
 

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..viz.entities import PRESSURE_COLORMAP
+from ..viz.style import PRESSURE_COLORMAP, X_LABEL, Y_LABEL
 from .comparison import main_patch_rows
 from .store import StudyStore, atomic_write_bytes
 
@@ -200,13 +200,13 @@ def gallery_figure(data: StudyPlotData, store: StudyStore, method: str, group: t
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
         ax.set_xlim(lo_x, hi_x)
-        ax.set_ylim(lo_y, hi_y)
+        ax.set_ylim(hi_y, lo_y)  # y downwards, as in every patch figure and view (viz.style)
     for ax in axes[len(maps):]:
         ax.set_visible(False)
     for ax in axes.reshape(nrows, ncols)[-1]:
-        ax.set_xlabel("x [mm]", fontsize=8)
+        ax.set_xlabel(X_LABEL, fontsize=8)
     for ax in axes.reshape(nrows, ncols)[:, 0]:
-        ax.set_ylabel("y [mm]", fontsize=8)
+        ax.set_ylabel(Y_LABEL, fontsize=8)
     fig.colorbar(image, ax=list(axes[: len(maps)]), shrink=0.8, label="pressure [MPa]")
     fig.suptitle(f"{data.title}: {method} pressure" + (f", {data.group_text(group)}" if data.group_keys else ""))
     return fig
