@@ -143,7 +143,7 @@ def main() -> int:
     ap.add_argument("--json", default="out/bench_sweep.json")
     args = ap.parse_args()
 
-    from tcontact.sweep import store
+    from tcontact import files
     from tcontact.sweep.cases import prepare_worker
 
     prepare_worker()
@@ -201,7 +201,7 @@ def main() -> int:
 
     # Per-case overhead: the marginal wall time of one more (trivial) case, from two study
     # sizes, so start-up cancels. Without fsync, which costs every path the same ~3 ms.
-    store.DURABLE = False
+    files.DURABLE = False
     small, large = 20, 20 + args.overhead_cases
     over: dict = {}
 

@@ -168,7 +168,7 @@ def test_output_files_are_written_whole_or_not_at_all(tmp_path, monkeypatch):
     def full_disk(src, dst):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setattr("tcontact.cli.common.os.replace", full_disk)
+    monkeypatch.setattr("tcontact.files.os.replace", full_disk)
     with pytest.raises(InvalidInputError, match="No space left") as info:
         write_text_atomic(tmp_path / "new.csv", "x", "--csv")
     assert str(tmp_path / "new.csv") in str(info.value)

@@ -15,9 +15,9 @@ import pyarrow.parquet as pq
 import pytest
 
 from tcontact.errors import InvalidInputError
+from tcontact.files import FileWriteError
 from tcontact.normal.hertz import hertz_exact
 from tcontact.sweep import Case, GridSpec, StudyStore, run_case, run_study, study_from_mapping
-from tcontact.sweep.folder import StudyFolderError
 from tcontact.sweep.store import atomic_write_bytes
 from tcontact.sweep.study import load_study
 
@@ -194,7 +194,7 @@ def test_atomic_write_never_leaves_a_partial_file(tmp_path, monkeypatch):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(os, "replace", crash)
-    with pytest.raises(StudyFolderError, match="abc.json: No space left on device"):
+    with pytest.raises(FileWriteError, match="abc.json: No space left on device"):
         atomic_write_bytes(target, b"new content")
     monkeypatch.undo()
     assert target.read_bytes() == old

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..files import save_figure_atomic
 from ..results import ContactResult
 from . import style
 
@@ -166,10 +167,7 @@ def pressure_figure(
 
 def save_figure(fig, path, *, dpi: int = 120) -> Path:
     """Write a figure (PNG, or any format matplotlib infers from ``path``); returns the path."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
-    return path
+    return save_figure_atomic(fig, path, dpi=dpi)  # whole or not at all (tcontact.files)
 
 
 def save_pressure_plot(result: ContactResult, path, *, others: Sequence[ContactResult] = (), dpi: int = 120,

@@ -7,11 +7,11 @@ import json
 import math
 import os
 import sys
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import InvalidInputError, NotConvergedError
+from ..files import FileWriteError, atomic_write_text
 from ..materials import Material, combined_modulus
 from ..units import KINDS, parse_quantity
 
@@ -104,28 +104,13 @@ def check_output_file(path: str, what: str) -> Path:
 
 
 def write_text_atomic(path: str | Path, text: str, what: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename.
-
-    A failure (disk full, permissions) leaves no partial file at ``path`` and raises
-    InvalidInputError naming the path and the reason (exit 3).
-    """
+    """Check ``path`` as the output of option ``what`` and write ``text`` to it whole or not at
+    all (:func:`tcontact.files.atomic_write_text`); faults are InvalidInputError naming both."""
     target = check_output_file(str(path), what)
-    tmp_name = None
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(
-            "w", dir=target.parent, prefix=f".{target.name}.", suffix=".tmp", delete=False, encoding="utf-8"
-        ) as fh:
-            tmp_name = fh.name
-            fh.write(text)
-        os.replace(tmp_name, target)
-        tmp_name = None
-    except OSError as exc:
-        raise InvalidInputError(f"{what}: cannot write {str(target)!r}: {exc.strerror or exc}") from exc
-    finally:
-        if tmp_name is not None:
-            Path(tmp_name).unlink(missing_ok=True)
-    return target
+        return atomic_write_text(target, text)
+    except FileWriteError as exc:
+        raise InvalidInputError(f"{what}: {exc}") from exc
 
 
 def print_json(obj) -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..files import save_figure_atomic
 from .pair import PairReport
 
 MM = 1e-3
@@ -117,5 +118,5 @@ def save_pair_png(report: PairReport, wheel, rail, path) -> None:
     import matplotlib.pyplot as plt
 
     fig = pair_figure(report, wheel, rail)
-    fig.savefig(path, dpi=110)
+    save_figure_atomic(fig, path, dpi=110)
     plt.close(fig)

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import InvalidInputError
+from ..files import atomic_write_text
 from ..geometry import Installation, contact_search, s1002, solve_wheel_rail, uic60
 from ..materials import STEEL, combined_modulus
 from ..units import parse_length
@@ -173,7 +174,7 @@ def report_plots(study_dir: Path) -> list[Path]:
 
 def write_report(plan: DemoPlan, result: DemoResult, tab1_text: str) -> Path:
     """Write report.md; ``tab1_text``: Tab. 1 as the text table the command line prints."""
-    result.report.write_text(report_markdown(plan, result, tab1_text))
+    atomic_write_text(result.report, report_markdown(plan, result, tab1_text))
     return result.report
 
 

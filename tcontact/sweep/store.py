@@ -23,13 +23,13 @@ import io
 import json
 import math
 import os
-import tempfile
 import warnings
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
 
+from ..files import atomic_write_bytes
 from .cases import CaseResult
 from .columns import COLUMN_NAMES, COLUMNS
 from .folder import (
@@ -68,50 +68,6 @@ def _json_value(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
-
-
-#: fsync each file before the rename, so a finished case also survives a power cut or a
-#: kernel crash (costs ~3 ms a file here); the rename alone already protects against a crash,
-#: kill or Ctrl-C of the process. TCONTACT_SWEEP_FSYNC=0 turns it off.
-DURABLE = os.environ.get("TCONTACT_SWEEP_FSYNC", "1") != "0"
-
-
-def _file_mode() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
-#: Mode of written files: what open() would give (mkstemp alone makes them owner-only).
-FILE_MODE = _file_mode()
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename.
-
-    A file-system fault (no space, no permission, a file where a folder should be) raises
-    :class:`StudyFolderError` naming the path and the reason; the old file, if any, stays.
-    """
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=path.suffix, dir=path.parent)
-    except OSError as exc:
-        raise StudyFolderError(f"cannot write {path}: {exc.strerror or exc}") from exc
-    try:
-        os.fchmod(fd, FILE_MODE)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            if DURABLE:
-                fh.flush()
-                os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException as exc:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        if isinstance(exc, OSError):
-            raise StudyFolderError(f"cannot write {path}: {exc.strerror or exc}") from exc
-        raise
 
 
 def write_rows_csv(rows: list[dict], path: str | os.PathLike) -> Path:
