@@ -16,6 +16,7 @@ first result of its patch that has a field, else on 101 × 101 points over ±1.2
 from __future__ import annotations
 
 import csv
+import io
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -23,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInputError
+from .files import atomic_write_bytes, atomic_write_text
 from .results import ContactResult, PressureField
 
 #: Points per axis of a closed-form field with no grid to borrow.
@@ -66,7 +68,7 @@ def write_fields(path, patches: Sequence[Sequence[tuple[str, ContactResult]]]) -
     if path.suffix.lower() not in FORMATS:
         raise InvalidInputError(f"fields file {str(path)!r}: the name must end in .npz or .csv")
     fields = labelled_fields(patches)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    sink = io.BytesIO() if path.suffix.lower() == ".npz" else io.StringIO(newline="")
     if path.suffix.lower() == ".npz":
         arrays: dict[str, np.ndarray] = {"labels": np.array([label for label, *_ in fields])}
         for label, _, f, source in fields:
@@ -75,14 +77,13 @@ def write_fields(path, patches: Sequence[Sequence[tuple[str, ContactResult]]]) -
             arrays[f"{label}_pressure_MPa"] = np.asarray(f.pressure) / 1e6
             arrays[f"{label}_contact"] = np.asarray(f.contact, dtype=bool)
             arrays[f"{label}_source"] = np.array(source)
-        np.savez_compressed(path, **arrays)
-        return path
-    with path.open("w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(["label", "method", "x_mm", "y_mm", "pressure_MPa"])
-        for label, method, f, _ in fields:
-            xx, yy = np.meshgrid(np.asarray(f.x) * 1e3, np.asarray(f.y) * 1e3)
-            p = np.asarray(f.pressure) / 1e6
-            for x, y, v in zip(xx.ravel(), yy.ravel(), p.ravel()):
-                writer.writerow([label, method, f"{x:.6g}", f"{y:.6g}", f"{v:.6g}"])
-    return path
+        np.savez_compressed(sink, **arrays)
+        return atomic_write_bytes(path, sink.getvalue())
+    writer = csv.writer(sink)
+    writer.writerow(["label", "method", "x_mm", "y_mm", "pressure_MPa"])
+    for label, method, f, _ in fields:
+        xx, yy = np.meshgrid(np.asarray(f.x) * 1e3, np.asarray(f.y) * 1e3)
+        p = np.asarray(f.pressure) / 1e6
+        for x, y, v in zip(xx.ravel(), yy.ravel(), p.ravel()):
+            writer.writerow([label, method, f"{x:.6g}", f"{y:.6g}", f"{v:.6g}"])
+    return atomic_write_text(path, sink.getvalue())
