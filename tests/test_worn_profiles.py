@@ -56,7 +56,10 @@ def test_noisy_worn_pair_with_default_options(worn_files):
         assert len(got.patches) == len(ref.patches)  # no spurious contact points from the noise
         a, b = ref.results[0].summary, got.results[0].summary
         # Area within 3 %; p_max within 6 %: over 6 noise seeds at 1 mm smoothing the p_max
-        # error ranged −5.4 … +1.5 % (the 3 µm noise that survives the smoothing), area ±2.7 %.
+        # error ranged −5.4 … +1.3 %, area −2.7 … +2.0 % (benchmarks/worn_smoothing.py). The
+        # p_max error is the rail's: at −4 … 0 mm the contact is < 1.3 mm from the 60E1's
+        # R300/R80 curvature jump, which 1 mm of smoothing smears (−3.8 % without noise) and a
+        # shorter length leaves noisy (docs/geometry.md); no single length gives 3 %.
         assert b.area == pytest.approx(a.area, rel=0.03)
         assert b.p_max == pytest.approx(a.p_max, rel=0.06)
         # Hertz on the noisy pair: flagged where its curvature is not trusted, and never far off.

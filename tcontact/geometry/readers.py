@@ -285,8 +285,9 @@ _UNITS = LENGTH_UNITS
 #: profile files) applies to points that scatter by more than :data:`NOISE_FOR_SMOOTHING`;
 #: cleaner points (a tabulated exact shape) are not smoothed. With 3 µm noise on 0.1 mm
 #: points of a worn S1002/60E1 pair it keeps the grid's contact area within 3 % and p_max
-#: within 6 % of the noise-free shapes (tests/test_worn_profiles.py); built-in profiles are
-#: never smoothed.
+#: within 6 % of the noise-free shapes (tests/test_worn_profiles.py; the p_max error comes
+#: from smearing the rail's R300/R80 curvature jump next to the contact, docs/geometry.md);
+#: built-in profiles are never smoothed.
 DEFAULT_SMOOTHING = 1.0 * MM
 NOISE_FOR_SMOOTHING = 0.1e-6
 
