@@ -21,6 +21,7 @@ import pytest
 
 from tcontact.cli import main
 from tcontact.geometry import Installation, circle_profile, contact_search, load_profile, s1002, solve_wheel_rail, uic60
+from tcontact.geometry.trust import UntrustedCurvatureWarning
 from tcontact.geometry.wheelset import (
     WheelsetPosition,
     rigid_roll,
@@ -213,3 +214,39 @@ def test_cli_cell_sets_the_grid(capsys):
         assert main([*base, "--cell", cell]) == 0
         cells.append(json.loads(capsys.readouterr().out.splitlines()[0]))
     assert [c["cell_mm"][0] for c in cells] == pytest.approx([0.4, 0.2])
+
+
+def test_cli_flags_untrusted_curvature_like_the_single_wheel(tmp_path, capsys):
+    """A noisy worn pair (3 µm on 0.1 mm points, tests/worn_profiles.py): the local curvature
+    fit's error there exceeds its trust bound (5 % of |κ| + 0.1 /m) at the contact points, so
+    Hertz is flagged on stderr and in the rows, as `tcontact solve` does; the built-in exact
+    profiles are never flagged."""
+    from worn_profiles import worn_points, write_miniprof
+
+    write_miniprof(tmp_path / "w.whl", *worn_points("wheel", 3e-6, seed=1))
+    write_miniprof(tmp_path / "r.ban", *worn_points("rail", 3e-6, seed=2))
+    base = ["wheelset", "--y", "3", "--yaw", "2mrad", "--fz", "80kN", "--method", "hertz",
+            "--wheel", str(tmp_path / "w.whl"), "--rail", str(tmp_path / "r.ban")]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert main([*base, "--json"]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    patches = [r for r in rows if r["patch"] != "total"]
+    assert patches and all(r["curvature_trusted"] is False for r in patches)
+    assert sum(issubclass(w.category, UntrustedCurvatureWarning) for w in caught) == len(patches)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(base) == 0
+    captured = capsys.readouterr()
+    assert f"FLAGGED: {len(patches)} patch(es)" in captured.err
+    assert "radii ok" in captured.out and captured.out.count("False") == len(patches)
+    # The grid uses the gap itself: no flag line. The built-ins: trusted, no flag, no warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main([*base[:8], "grid", "--cell", "0.4mm", *base[9:]]) == 0
+    assert "FLAGGED" not in capsys.readouterr().err
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["wheelset", "--y", "3", "--yaw", "2mrad", "--fz", "80kN", "--method", "hertz", "--json"]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert all(r["curvature_trusted"] is True for r in rows if r["patch"] != "total")

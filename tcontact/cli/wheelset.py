@@ -13,6 +13,7 @@ import sys
 
 from ..errors import InvalidInputError
 from ..geometry.installation import Installation
+from ..geometry.trust import CURVATURE_METHODS
 from ..geometry.wheelset import SIDES, WheelsetPosition, rigid_roll, solve_wheelset, wheelset_records
 from ..normal.grid import GridSettings
 from ..units import parse_angle, parse_force, parse_length, parse_ratio
@@ -34,6 +35,7 @@ COLUMNS = [
     ("z_contact_mm", "z [mm]", "+.4f"),
     ("y_rail_mm", "y_rail [mm]", "+.3f"),
     ("y_wheel_mm", "y_wheel [mm]", "+.3f"),
+    ("curvature_trusted", "radii ok", ""),
 ]
 TOTAL_COLUMNS = [
     ("side", "side", ""),
@@ -83,6 +85,26 @@ def _track(args: argparse.Namespace) -> Installation:
     )
 
 
+def print_flagged_rows(rows: list[dict], method: str) -> None:
+    """Say on stderr how many patches rest on a profile curvature flagged as not trustworthy.
+
+    As for a single wheel (``tcontact solve``/``sweep``): each such patch was warned about by
+    :func:`tcontact.geometry.trust.warn_untrusted_curvature`; its row has
+    ``curvature_trusted`` false ("radii ok" in the table). Only Hertz, KP and KPEC use the radii.
+    """
+    if method not in CURVATURE_METHODS:
+        return
+    bad = [r for r in rows if r.get("curvature_trusted") is False]
+    if bad:
+        sides = ", ".join(sorted({f"{r['side']} patch {r['patch']}" for r in bad}))
+        print(
+            f"FLAGGED: {len(bad)} patch(es) ({sides}) rest on a profile curvature that is not trustworthy "
+            f"(curvature_trusted = false, 'radii ok' False); {method} uses the radii, the grid and strip "
+            "methods use the gap itself",
+            file=sys.stderr,
+        )
+
+
 def run(args: argparse.Namespace) -> int:
     method = args.method.strip()
     if method not in METHODS:
@@ -101,6 +123,7 @@ def run(args: argparse.Namespace) -> int:
     results = solve_wheelset(wheel, rail, track, position, load=parse_force(args.fz, "--fz"),
                              e_star=contact_modulus(args), sides=sides, method=method, **options)
     rows = wheelset_records(results, position)
+    print_flagged_rows(rows, method)
     if args.json:
         for row in rows:
             print_json(row)
