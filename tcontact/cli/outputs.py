@@ -12,7 +12,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from ..fields_export import FORMATS
+from ..fields_export import FORMATS, stress_csv_path, write_fields
+from ..subsurface import parse_depths
 from .common import check_output_file, option
 
 
@@ -72,9 +73,12 @@ def write_outputs(args: argparse.Namespace, patches, *, title: str, patch_titles
         fig = report_figure([[r for _, r in row] for row in patches], title=title, patch_titles=patch_titles)
         written.append(save_figure(fig, args.png))
     if getattr(args, "fields", None):
-        from ..fields_export import write_fields
-
-        written.append(write_fields(args.fields, patches))
+        stress = None
+        if getattr(args, "subsurface", False):  # the stress block below each field
+            stress = (parse_depths(args.depth), float(args.poisson))
+        written.append(write_fields(args.fields, patches, stress))
+        if stress is not None and written[-1].suffix.lower() == ".csv":
+            written.append(stress_csv_path(written[-1]))
     for path in written:
         print(f"tcontact: wrote {path}", file=sys.stderr)
     return written

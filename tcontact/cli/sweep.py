@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, UsageError
 from ..sweep.execute import run_study
 from ..sweep.study import load_study, study_from_mapping
 from ..viz.recording import add_recording_arguments, recording_from_args
@@ -59,6 +59,9 @@ def add_parser(subparsers) -> None:
     s.add_argument("--tol", help="grid stopping tolerance (default 1e-8)")
     s.add_argument("--max-iter", help="grid iteration limit (default 2000)")
     s.add_argument("--strips", help="strips of the strip, kp and kpec methods (default 31, 61, 61)")
+    s.add_argument("--subsurface", action="store_true",
+                   help="add the subsurface maxima (von Mises, Tresca with depths, orthogonal shear) to every row")
+    s.add_argument("--depth", help="depths below the surface for --subsurface (default 0:10:0.25mm)")
     o = p.add_argument_group("output")
     o.add_argument("--csv", action="store_true", default=None, help="also write results.csv")
     plots = o.add_mutually_exclusive_group()
@@ -98,6 +101,8 @@ def overrides_from(args: argparse.Namespace) -> dict:
     out["grid"] = {k: v for k, v in grid.items() if v is not None}
     if args.strips is not None:
         out["strip"] = {"strips": args.strips}
+    if args.depth is not None and not args.subsurface:
+        raise UsageError("--depth needs --subsurface")
     output = {}
     if args.csv:
         output["csv"] = True
@@ -106,7 +111,10 @@ def overrides_from(args: argparse.Namespace) -> dict:
     if args.plots:
         output["plots"] = True
     out["output"] = output
-    return {k: v for k, v in out.items() if v != {}}
+    out = {k: v for k, v in out.items() if v != {}}
+    if args.subsurface:  # an empty [subsurface] turns it on with the file's or the default depths
+        out["subsurface"] = {"depth": args.depth} if args.depth is not None else {}
+    return out
 
 
 def _check_counts(args: argparse.Namespace) -> None:

@@ -36,6 +36,7 @@ from ..materials import STEEL, Material, combined_modulus
 from ..normal.grid import GridSettings, warm_up
 from ..normal.methods import NormalProblem, solve
 from ..results import ContactResult
+from ..subsurface import subsurface_record
 from .columns import result_columns
 from .wheel_rail import profile_digest, solve_wheel_rail_case
 
@@ -109,6 +110,8 @@ class Case:
         profile_options: ((body, option pairs), ...): how profile files are read (see
             :class:`tcontact.geometry.options.ProfileOptions`); empty = the defaults.
         rail_material: material of the rail / body 2 when it differs from ``material``.
+        subsurface: depths [m] of the subsurface maxima (:func:`tcontact.subsurface.subsurface_record`,
+            in the rail's / body 2's Poisson ratio), or None for none.
     """
 
     method: str
@@ -124,6 +127,7 @@ class Case:
     strips: int | None = None
     profile_options: tuple = ()
     rail_material: Material | None = None
+    subsurface: tuple[float, ...] | None = None
 
     @property
     def e_star(self) -> float:
@@ -175,7 +179,7 @@ class Case:
         if self.method not in STRIP_METHODS or self.strips is None:
             d.pop("strips")
         d["installation"] = [list(p) for p in self.installation]
-        for key in ("profile_options", "rail_material"):
+        for key in ("profile_options", "rail_material", "subsurface"):
             if not d[key]:
                 d.pop(key)  # cases stored before these options keep their ids
         for key in ("wheel", "rail"):
@@ -308,7 +312,7 @@ def run_case(case: Case) -> CaseResult:
 def _solve(case: Case) -> tuple[str, str | None, list]:
     """(status, error message, [(result, extra columns), ...]) of one case."""
     try:
-        solved = solve_case(case)
+        solved = with_subsurface(case, solve_case(case))
         status, error = STATUS_OK, None
     except NotConvergedError as exc:
         status, error = STATUS_NOT_CONVERGED, str(exc)
@@ -320,6 +324,16 @@ def _solve(case: Case) -> tuple[str, str | None, list]:
     except Exception as exc:  # noqa: BLE001 - a study must go on; the message is kept in the row
         status, error, solved = STATUS_ERROR, f"{type(exc).__name__}: {exc}", []
     return status, error, solved
+
+
+def with_subsurface(case: Case, solved: list[tuple[ContactResult, dict]]) -> list[tuple[ContactResult, dict]]:
+    """``solved`` with the subsurface columns added to each patch's extra columns when the
+    case asks for them (``case.subsurface``), computed in the rail's (body 2's) Poisson ratio."""
+    if not case.subsurface:
+        return solved
+    poisson = (case.rail_material or case.material).poisson_ratio
+    return [(result, {**extra, **subsurface_record(result, case.subsurface, poisson, "[subsurface] depth / --depth")})
+            for result, extra in solved]
 
 
 def run_cases(cases: list[Case]) -> list[CaseResult]:

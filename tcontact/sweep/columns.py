@@ -4,7 +4,8 @@ A row holds the case's inputs (:data:`INPUT_COLUMNS`), the patch's result — th
 :func:`tcontact.results.result_record` (:data:`tcontact.results.RECORD_FIELDS`), with each
 (x, y) pair split into two columns (``centroid_mm`` -> ``centroid_x_mm``, ``centroid_y_mm``)
 and ``wall_s`` named ``solver_wall_s`` beside the case's own wall time — the wheel/rail
-quantities of the patch (:data:`WHEEL_RAIL_COLUMNS`) and the run's bookkeeping
+quantities of the patch (:data:`WHEEL_RAIL_COLUMNS`), the subsurface maxima
+(:data:`SUBSURFACE_ROW_COLUMNS`) and the run's bookkeeping
 (:data:`RUN_COLUMNS`). Types are Arrow type names (``pyarrow.<name>()``).
 """
 
@@ -13,6 +14,7 @@ from __future__ import annotations
 import math
 
 from ..results import RECORD_FIELDS, ContactResult, result_record
+from ..subsurface import SUBSURFACE_COLUMNS
 
 #: Arrow type of each :data:`tcontact.results.RECORD_FIELDS` value type.
 ARROW_TYPES = {"str": "string", "float": "float64", "int": "int64", "bool": "bool_"}
@@ -57,6 +59,8 @@ WHEEL_RAIL_COLUMNS: tuple[tuple[str, str], ...] = (
     ("lateral_force_N", "float64"),
     ("approach_vertical_mm", "float64"),
 )
+#: Subsurface maxima of a patch (studies with ``[subsurface]`` / ``--subsurface``; else null).
+SUBSURFACE_ROW_COLUMNS: tuple[tuple[str, str], ...] = tuple((key, "float64") for key, _, _ in SUBSURFACE_COLUMNS)
 RUN_COLUMNS: tuple[tuple[str, str], ...] = (
     ("case_wall_s", "float64"),
     ("warnings", "string"),
@@ -87,7 +91,8 @@ def _result_columns() -> tuple[tuple[str, str], ...]:
 #: Result columns of a row, from :data:`tcontact.results.RECORD_FIELDS`.
 RESULT_ROW_COLUMNS = _result_columns()
 #: Every row column and its Arrow type; rows may miss any of them (stored as null).
-COLUMNS: tuple[tuple[str, str], ...] = INPUT_COLUMNS + RESULT_ROW_COLUMNS + WHEEL_RAIL_COLUMNS + RUN_COLUMNS
+COLUMNS: tuple[tuple[str, str], ...] = (INPUT_COLUMNS + RESULT_ROW_COLUMNS + WHEEL_RAIL_COLUMNS
+                                        + SUBSURFACE_ROW_COLUMNS + RUN_COLUMNS)
 COLUMN_NAMES = tuple(name for name, _ in COLUMNS)
 
 

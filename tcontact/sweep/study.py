@@ -31,6 +31,8 @@ TOML layout (every key optional except the swept load and either rx/ry or shift)
     max_iterations = 2000
     [strip]                     # the strip, kp and kpec methods
     strips = 61
+    [subsurface]                # subsurface maxima in every row (columns *_MPa, *_depth_mm)
+    depth = "0:10:0.25mm"       # optional; this is the default
     [output]
     csv = true
     plots = true
@@ -51,6 +53,7 @@ from ..geometry.installation import Installation
 from ..geometry.options import ProfileOptions, options_from_mapping
 from ..materials import Material
 from ..normal.methods import available_methods
+from ..subsurface import parse_depths
 from ..units import parse_angle, parse_length, parse_ratio, parse_stress, parse_values
 from .cases import Case, GridSpec
 
@@ -60,11 +63,13 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 SWEEP_KEYS = ("method", "load", "shift", "rx", "ry", "wheel", "rail")
-SECTIONS = ("name", "sweep", "installation", "material", "grid", "strip", "output", "wheel_profile", "rail_profile")
+SECTIONS = ("name", "sweep", "installation", "material", "grid", "strip", "output", "wheel_profile", "rail_profile",
+            "subsurface")
 STRIP_KEYS = ("strips",)
 MATERIAL_KEYS = ("young", "poisson", "wheel_young", "wheel_poisson", "rail_young", "rail_poisson")
 GRID_KEYS = ("cells", "cell", "tolerance", "max_iterations", "margin")
 OUTPUT_KEYS = ("csv", "plots")
+SUBSURFACE_KEYS = ("depth",)
 
 def _parse_datum(text) -> str:
     if text not in ("gauge", "axis"):
@@ -105,6 +110,7 @@ class Study:
             (see :class:`tcontact.geometry.options.ProfileOptions`).
         csv: also write results.csv.
         plots: write PNG plots.
+        subsurface: depths [m] of the subsurface maxima of every row, or None (no subsurface).
     """
 
     name: str
@@ -123,6 +129,7 @@ class Study:
     rail_material: Material | None = None
     csv: bool = False
     plots: bool = True
+    subsurface: tuple[float, ...] | None = None
 
     @property
     def kind(self) -> str:
@@ -131,7 +138,7 @@ class Study:
     def cases(self) -> list[Case]:
         """All cases, in sweep order (outer loops: profiles, radii, load, method; inner: shift)."""
         common = {"installation": self.installation, "material": self.material, "grid": self.grid,
-                  "strips": self.strips, "rail_material": self.rail_material}
+                  "strips": self.strips, "rail_material": self.rail_material, "subsurface": self.subsurface}
         out = []
         if self.kind == "quadratic":
             for rx, ry, load, method in itertools.product(self.rx, self.ry, self.loads, self.methods):
@@ -159,7 +166,9 @@ class Study:
 
     def definition(self) -> dict:
         """JSON-ready description in railway units (written as study.json)."""
+        extra = {} if self.subsurface is None else {"subsurface_depth_mm": [z * 1e3 for z in self.subsurface]}
         return {
+            **extra,  # only when given: folders of studies without it keep their definition
             "name": self.name,
             "kind": self.kind,
             "cases": len(self.cases()),
@@ -362,6 +371,21 @@ def _profile_options(data: dict, quadratic: bool) -> tuple:
     return tuple(p for p in profile_options if p[1])
 
 
+def _subsurface(data: dict) -> tuple[float, ...] | None:
+    """Depths [m] of ``[subsurface]`` (the default depths when it has no ``depth``), or None without it."""
+    if "subsurface" not in data:
+        return None
+    section = data["subsurface"]
+    _check_keys(section, SUBSURFACE_KEYS, "[subsurface]")
+    try:
+        depths = parse_depths(section.get("depth"), "[subsurface] depth / --depth")
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"[subsurface] depth = {section.get('depth')!r}: expected depths in mm") from exc
+    if any(not (math.isfinite(z) and z >= 0.0) for z in depths):
+        raise InvalidInputError(f"[subsurface] depth = {section.get('depth')!r}: depths must be >= 0 mm (into the body)")
+    return tuple(depths)
+
+
 def check_wheel_rail(study: Study) -> None:
     """Refuse, before any case runs, what every case of a wheel/rail study would fail on: a
     profile file that is missing or unreadable, an installation value out of its range."""
@@ -402,6 +426,7 @@ def study_from_mapping(data: dict, base_dir: str | os.PathLike = ".") -> Study:
         profile_options=_profile_options(data, "rx" in values),
         csv=_bool(output.get("csv", False), "[output] csv"),
         plots=_bool(output.get("plots", True), "[output] plots"),
+        subsurface=_subsurface(data),
         **values,
     )
     check_wheel_rail(study)
