@@ -16,7 +16,9 @@ from tcontact.errors import InvalidInputError
 from tcontact.normal.hertz import curvatures_from_radii
 from tcontact.subsurface import SUBSURFACE_COLUMNS, hertz_axis_stress, parse_depths, subsurface_record
 from tcontact.sweep import Case, GridSpec, study_from_mapping
-from tcontact.sweep.cases import solve_case
+from tcontact.sweep.cases import CaseResult, input_columns, solve_case
+from tcontact.sweep.plots import METHOD_STYLE, study_figures
+from tcontact.sweep.store import StudyStore
 
 KEYS = [key for key, _, _ in SUBSURFACE_COLUMNS]
 DEPTHS = "0.5:4:0.25mm"
@@ -124,3 +126,28 @@ def test_fields_file_stress_block(tmp_path, taichi_cpu):
     r = next(r for r in rows if float(r["z_mm"]) == 2.0 and float(r["x_mm"]) == pytest.approx(x0, abs=1e-5))
     assert float(r["von_mises_MPa"]) == pytest.approx(data[f"{label}_von_mises_MPa"][2, iy, ix], rel=1e-5)
     assert float(r["sigma_zz_MPa"]) == pytest.approx(data[f"{label}_sigma_MPa"][2, iy, ix, 2], rel=1e-5)
+
+
+def test_study_plot_of_von_mises_maximum_and_depth(tmp_path):
+    """With subsurface columns the report has subsurface.png: the rows' own values (made here,
+    not solved) against the swept shift, one line per method, a gap where a case failed."""
+    study = study_from_mapping({"sweep": {"method": "hertz,grid", "load": "100kN", "shift": "-1:1:1"},
+                                "subsurface": {"depth": "0:6:0.5mm"}})
+    store = StudyStore(tmp_path)
+    for case in study.cases():
+        s = case.shift * 1e3
+        ok = not (case.method == "grid" and s == 0.0)
+        row = {**input_columns(case), "patch": 0, "patches": 1, "status": "ok" if ok else "not_converged",
+               "p_max_MPa": 1000.0, "normal_force_N": case.load, "von_mises_max_MPa": 600.0 + 10 * s,
+               "von_mises_depth_mm": 3.0 - s + (0.5 if case.method == "grid" else 0.0)}
+        store.write_case(CaseResult(case.case_id, [row], {}))
+    figures = study_figures(store.read_rows([c.case_id for c in study.cases()]), study, store)
+    vm_ax, depth_ax = figures["subsurface.png"].axes
+    assert (vm_ax.get_ylabel(), depth_ax.get_ylabel()) == ("max von Mises stress [MPa]", "its depth [mm]")
+    for line in depth_ax.get_lines():
+        assert (line.get_color(), line.get_marker()) == METHOD_STYLE[line.get_label()]
+        assert list(line.get_xdata()) == [-1.0, 0.0, 1.0]
+    grid = next(ln for ln in depth_ax.get_lines() if ln.get_label() == "grid")
+    np.testing.assert_array_equal(grid.get_ydata(), [4.5, np.nan, 2.5])
+    hertz = next(ln for ln in vm_ax.get_lines() if ln.get_label() == "hertz")
+    np.testing.assert_array_equal(hertz.get_ydata(), [590.0, 600.0, 610.0])

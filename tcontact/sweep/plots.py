@@ -9,6 +9,8 @@ Written into ``plots/`` of the study folder (atomically, like everything there):
 * ``patches_<method>[_<group>].png``: the paper's Figs. 8–13 — the pressure map of one
   method at every swept value on one page, one colour scale [MPa] for the page (it covers
   the highest pressure shown), x to the right, y up, equal aspect;
+* ``subsurface.png`` (studies with ``[subsurface]`` / ``--subsurface``): the maximum von
+  Mises stress below the main patch and its depth against the swept parameter;
 * ``diagnostics.png``: solver iterations and wall time (not engineering results).
 
 Each method has one colour and marker in every figure (:data:`METHOD_STYLE`); groups (e.g.
@@ -51,6 +53,7 @@ X_AXES = (("shift_mm", "lateral shift of the wheel [mm]"), ("rx_mm", "relative r
 AXES_PMAX = (("axis_x_mm", "2a, along x (rolling) [mm]"), ("axis_y_mm", "2b, along y (lateral) [mm]"),
              ("p_max_MPa", "p_max [MPa]"))
 AREA_FORCE = (("area_mm2", "contact area [mm²]"), ("normal_force_N", "normal force [N]"))
+SUBSURFACE = (("von_mises_max_MPa", "max von Mises stress [MPa]"), ("von_mises_depth_mm", "its depth [mm]"))
 DIAGNOSTICS = (("iterations", "solver iterations"), ("solver_wall_s", "solver wall time [s]"))
 DPI = 110
 
@@ -226,6 +229,8 @@ def study_figures(table, study, store: StudyStore) -> dict[str, Figure]:
             if fig is not None:
                 figures[f"patches_{_file_label(method)}{suffix}.png"] = fig
     figures["area_force.png"] = panels_figure(data, AREA_FORCE)
+    if any(r.get("von_mises_max_MPa") is not None for r in data.rows):
+        figures["subsurface.png"] = panels_figure(data, SUBSURFACE, ": subsurface von Mises maximum")
     figures["diagnostics.png"] = panels_figure(data, DIAGNOSTICS, ": solver diagnostics")
     return figures
 
