@@ -3,6 +3,7 @@
     tcontact sweep --shift=-10:10:0.5 --load 60kN,100kN --method hertz,strip,grid --out out/s1002
     tcontact sweep study.toml --out out/study --scheduler tcp://10.0.0.5:8786
     tcontact sweep --rx 300:600:50 --ry 300 --load 100kN --method hertz,grid --workers 2
+    tcontact sweep --shift=-4:4:2 --load 100kN --method hertz,grid --subsurface --depth 0:8:0.25mm --out out/sub
 
 Command-line values override the study file's. Every value is checked before anything runs
 (exit status 3 on a bad value or an unknown key). Each finished case is stored at once in
