@@ -18,6 +18,7 @@ import sys
 
 from ..errors import InvalidInputError
 from ..sweep.execute import run_study
+from ..sweep.recording import check_recordable
 from ..sweep.study import load_study, study_from_mapping
 from ..viz.recording import add_recording_arguments, recording_from_args
 from .profile_options import add_profile_arguments, profile_overrides
@@ -45,6 +46,11 @@ def add_parser(subparsers) -> None:
     g.add_argument("--rail", help="rail profiles (names or files), e.g. UIC60")
     g.add_argument("--rx", help="quadratic gap: relative radii along x, e.g. 300:600:100 (mm)")
     g.add_argument("--ry", help="quadratic gap: relative radii along y (mm)")
+    g.add_argument("--y", help="wheelset study: lateral displacements of the wheelset in mm, e.g. --y 0:10:0.5 (+ to the right)")
+    g.add_argument("--yaw", help="wheelset study: yaw angles, e.g. 0,2.4mrad (bare: rad; every y with every yaw)")
+    g.add_argument("--yaw-per-y", help="wheelset study: yaw proportional to y, e.g. 2.4mrad/mm (instead of --yaw)")
+    g.add_argument("--roll", help="wheelset study: roll angle (bare: rad) or 'auto' (both wheels touch; default 0)")
+    g.add_argument("--positions", help="wheelset study: CSV file of y_mm,yaw_rad,roll_rad rows (instead of --y/--yaw/--roll)")
     g.add_argument("--name", help="study name (plot titles)")
     add_profile_arguments(p)
     s = p.add_argument_group("settings")
@@ -84,7 +90,8 @@ def add_parser(subparsers) -> None:
 
 def overrides_from(args: argparse.Namespace) -> dict:
     """The study mapping (TOML layout) given by the command-line options."""
-    sweep = {k: getattr(args, k) for k in ("shift", "load", "method", "wheel", "rail", "rx", "ry")}
+    sweep = {k: getattr(args, k) for k in ("shift", "load", "method", "wheel", "rail", "rx", "ry",
+                                           "y", "yaw", "yaw_per_y", "roll", "positions")}
     out: dict = {"sweep": {k: v for k, v in sweep.items() if v is not None}}
     if args.name is not None:
         out["name"] = args.name
@@ -130,6 +137,7 @@ def run(args: argparse.Namespace) -> int:
     _check_counts(args)
     study = _study(args)
     executor = "inline" if args.inline else "dask" if (args.scheduler or args.workers) else "local"
+    check_recordable(study, wanted=bool(args.rrd or args.connect or args.serve))
     n = len(study.cases())
     print(f"study {study.name!r}: {n} cases into {args.out}", file=sys.stderr)
     rec_ctx = _recording(args)

@@ -32,12 +32,13 @@ from ..errors import (
     require_finite_positive,
 )
 from ..gaps import QuadraticGap
+from ..geometry.wheelset import WheelsetPosition
 from ..materials import STEEL, Material, combined_modulus
 from ..normal.grid import GridSettings, warm_up
 from ..normal.methods import NormalProblem, solve
 from ..results import ContactResult
 from .columns import result_columns
-from .wheel_rail import profile_digest, solve_wheel_rail_case
+from .wheel_rail import profile_digest, solve_wheel_rail_case, solve_wheelset_case, wheelset_input_columns
 
 #: Bump when the meaning of a case's inputs or of a row changes: old stored cases are then
 #: recomputed instead of being taken for results of the new code.
@@ -109,6 +110,9 @@ class Case:
         profile_options: ((body, option pairs), ...): how profile files are read (see
             :class:`tcontact.geometry.options.ProfileOptions`); empty = the defaults.
         rail_material: material of the rail / body 2 when it differs from ``material``.
+        wheelset: (y [m], yaw [rad], roll [rad] or None for the rigid wheelset's roll) of a
+            wheelset case (both wheels of a wheelset, :mod:`tcontact.geometry.wheelset`;
+            ``shift`` is then None and ``load`` is the vertical force on each wheel).
     """
 
     method: str
@@ -124,6 +128,7 @@ class Case:
     strips: int | None = None
     profile_options: tuple = ()
     rail_material: Material | None = None
+    wheelset: tuple[float, float, float | None] | None = None
 
     @property
     def e_star(self) -> float:
@@ -136,7 +141,8 @@ class Case:
                                         or self.strips < 3):
             raise InvalidInputError(f"strips = {self.strips!r} must be an integer >= 3")
         quadratic = self.rx is not None or self.ry is not None
-        wheel_rail = self.wheel is not None or self.rail is not None or self.shift is not None
+        wheel_rail = (self.wheel is not None or self.rail is not None or self.shift is not None
+                      or self.wheelset is not None)
         if quadratic == wheel_rail:
             raise InvalidInputError(
                 "a case is either a quadratic gap (rx, ry) or a wheel/rail pair (wheel, rail, shift), "
@@ -145,6 +151,8 @@ class Case:
         if quadratic:
             require_finite_positive("radius rx", self.rx, "m")
             require_finite_positive("radius ry", self.ry, "m")
+        elif self.wheelset is not None:
+            self._check_wheelset()
         else:
             if not self.wheel or not self.rail or self.shift is None:
                 raise InvalidInputError(
@@ -156,10 +164,21 @@ class Case:
         if list(self.installation) != sorted(self.installation):
             raise InvalidInputError("case installation settings must be sorted (name, value) pairs")
 
+    def _check_wheelset(self) -> None:
+        if not self.wheel or not self.rail or self.shift is not None or len(self.wheelset) != 3:
+            raise InvalidInputError(
+                f"a wheelset case needs wheel, rail and (y, yaw, roll) and no shift, got wheel={self.wheel!r}, "
+                f"rail={self.rail!r}, wheelset={self.wheelset!r}, shift={self.shift!r}"
+            )
+        y, yaw, roll = self.wheelset
+        WheelsetPosition(y, yaw, 0.0 if roll is None else roll)  # raises on a value out of range
+
     @property
     def kind(self) -> str:
-        """"quadratic" or "wheel_rail"."""
-        return "quadratic" if self.rx is not None else "wheel_rail"
+        """"quadratic", "wheel_rail" or "wheelset"."""
+        if self.rx is not None:
+            return "quadratic"
+        return "wheel_rail" if self.wheelset is None else "wheelset"
 
     def inputs(self) -> dict:
         """The inputs that define the case, JSON-ready (SI values).
@@ -175,6 +194,8 @@ class Case:
         if self.method not in STRIP_METHODS or self.strips is None:
             d.pop("strips")
         d["installation"] = [list(p) for p in self.installation]
+        if self.wheelset is None:
+            d.pop("wheelset")  # cases of the other kinds keep their ids
         for key in ("profile_options", "rail_material"):
             if not d[key]:
                 d.pop(key)  # cases stored before these options keep their ids
@@ -218,6 +239,7 @@ def input_columns(case: Case) -> dict:
         "wheel": case.wheel,
         "rail": case.rail,
         "shift_mm": None if case.shift is None else case.shift * mm,
+        **wheelset_input_columns(case),
         "installation": json.dumps(dict(case.installation), sort_keys=True),
         "young_MPa": case.material.young_modulus / 1e6,
         "poisson": case.material.poisson_ratio,
@@ -266,6 +288,8 @@ def solve_case(case: Case) -> list[tuple[ContactResult, dict]]:
     """Solve ``case`` (raising on failure): [(ContactResult, extra row columns), ...] per patch."""
     if case.kind == "quadratic":
         return _solve_quadratic(case)
+    if case.kind == "wheelset":
+        return solve_wheelset_case(case, method_options(case))
     return solve_wheel_rail_case(case, method_options(case))
 
 

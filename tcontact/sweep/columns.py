@@ -4,7 +4,8 @@ A row holds the case's inputs (:data:`INPUT_COLUMNS`), the patch's result — th
 :func:`tcontact.results.result_record` (:data:`tcontact.results.RECORD_FIELDS`), with each
 (x, y) pair split into two columns (``centroid_mm`` -> ``centroid_x_mm``, ``centroid_y_mm``)
 and ``wall_s`` named ``solver_wall_s`` beside the case's own wall time — the wheel/rail
-quantities of the patch (:data:`WHEEL_RAIL_COLUMNS`) and the run's bookkeeping
+quantities of the patch (:data:`WHEEL_RAIL_COLUMNS`), the wheelset position, side and
+contact point (:data:`WHEELSET_COLUMNS`) and the run's bookkeeping
 (:data:`RUN_COLUMNS`). Types are Arrow type names (``pyarrow.<name>()``).
 """
 
@@ -57,6 +58,19 @@ WHEEL_RAIL_COLUMNS: tuple[tuple[str, str], ...] = (
     ("lateral_force_N", "float64"),
     ("approach_vertical_mm", "float64"),
 )
+#: Wheelset cases (kind "wheelset"): the position (roll_rad: the roll used, also when it came
+#: from roll = "auto", which roll_auto says), the side of the patch's wheel and its contact
+#: reference point in track coordinates (x along the track, y to the right, z down).
+WHEELSET_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("side", "string"),
+    ("y_mm", "float64"),
+    ("yaw_rad", "float64"),
+    ("roll_rad", "float64"),
+    ("roll_auto", "bool_"),
+    ("x_contact_mm", "float64"),
+    ("y_contact_mm", "float64"),
+    ("z_contact_mm", "float64"),
+)
 RUN_COLUMNS: tuple[tuple[str, str], ...] = (
     ("case_wall_s", "float64"),
     ("warnings", "string"),
@@ -87,7 +101,8 @@ def _result_columns() -> tuple[tuple[str, str], ...]:
 #: Result columns of a row, from :data:`tcontact.results.RECORD_FIELDS`.
 RESULT_ROW_COLUMNS = _result_columns()
 #: Every row column and its Arrow type; rows may miss any of them (stored as null).
-COLUMNS: tuple[tuple[str, str], ...] = INPUT_COLUMNS + RESULT_ROW_COLUMNS + WHEEL_RAIL_COLUMNS + RUN_COLUMNS
+COLUMNS: tuple[tuple[str, str], ...] = (INPUT_COLUMNS + RESULT_ROW_COLUMNS + WHEEL_RAIL_COLUMNS + WHEELSET_COLUMNS
+                                         + RUN_COLUMNS)
 COLUMN_NAMES = tuple(name for name, _ in COLUMNS)
 
 

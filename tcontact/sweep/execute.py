@@ -35,7 +35,7 @@ from pathlib import Path
 from ..errors import InvalidInputError
 from .cases import STATUS_OK, Case, CaseResult, prepare_worker, run_case, run_cases
 from .plots import write_plots
-from .recording import record_study
+from .recording import check_recordable, record_study
 from .store import StudyStore
 from .study import Study
 
@@ -412,6 +412,8 @@ def run_study(
     start = time.perf_counter()
     if chunk is not None and chunk < 1:
         raise InvalidInputError(f"chunk = {chunk} must be >= 1 case")
+    if recording is not None:
+        check_recordable(study)
     store = StudyStore(out_dir)
     with store.run(study.definition(), overwrite=overwrite):
         return _run_in_store(

@@ -11,6 +11,11 @@ Written into ``plots/`` of the study folder (atomically, like everything there):
   the highest pressure shown), x to the right, y up, equal aspect;
 * ``diagnostics.png``: solver iterations and wall time (not engineering results).
 
+A wheelset study (kind "wheelset") has its own figure instead, ``wheelset[_<group>].png``:
+p_max, contact area, normal force and the contact point's x position (along the track)
+against the wheelset's lateral displacement y, every patch of both wheels (colour per
+method, marker per side; the line joins each wheel's main patch).
+
 Each method has one colour and marker in every figure (:data:`METHOD_STYLE`); groups (e.g.
 loads) differ by line style. Every panel has its legend. A case that failed (status not
 ok) leaves a gap in its line. The plotted patch of a case is its main patch (the one with
@@ -212,8 +217,71 @@ def gallery_figure(data: StudyPlotData, store: StudyStore, method: str, group: t
     return fig
 
 
+#: Panels of the wheelset figure: (column, axis label).
+WHEELSET_PANELS = (("p_max_MPa", "p_max [MPa]"), ("area_mm2", "contact area [mm²]"),
+                   ("normal_force_N", "normal force [N]"), ("x_contact_mm", "contact point x (along the track) [mm]"))
+#: Marker of each wheel in the wheelset figure.
+SIDE_MARKERS = {"right": "o", "left": "s"}
+WHEELSET_X_LABEL = "lateral displacement of the wheelset y [mm]"
+
+
+def _main_per_side(rows: list[dict]) -> dict:
+    """(method, side, y_mm) -> the row of that wheel's patch with the largest normal force."""
+    main: dict = {}
+    for r in rows:
+        key = (r["method"], r["side"], r["y_mm"])
+        if key not in main or (r.get("normal_force_N") or 0.0) > (main[key].get("normal_force_N") or 0.0):
+            main[key] = r
+    return main
+
+
+def wheelset_figure(rows: list[dict], title: str) -> Figure:
+    """:data:`WHEELSET_PANELS` against y for every method and side of the ok rows of one group."""
+    fig = Figure(figsize=(13, 8.8), layout="constrained")
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    main = _main_per_side(rows)
+    for ax, (col, label) in zip(fig.subplots(2, 2).ravel(), WHEELSET_PANELS):
+        for method in methods:
+            color, _ = method_style(method)
+            for side, marker in SIDE_MARKERS.items():
+                pts = [(r["y_mm"], r[col]) for r in rows
+                       if r["method"] == method and r["side"] == side and r.get(col) is not None]
+                if not pts:
+                    continue
+                ax.plot(*zip(*sorted(pts)), ls="none", marker=marker, color=color, ms=4, mfc="none")
+                line = sorted((y, r[col]) for (m, sd, y), r in main.items()
+                              if m == method and sd == side and r.get(col) is not None)
+                ax.plot(*zip(*line), color=color, marker=marker, ms=4, lw=1.2,
+                        ls="-" if side == "right" else "--", label=f"{method}, {side} wheel")
+        ax.set_xlabel(WHEELSET_X_LABEL)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+        else:
+            ax.text(0.5, 0.5, "no values", transform=ax.transAxes, ha="center")
+    fig.suptitle(title + ": both wheels (open markers: every patch; lines: each wheel's main patch)")
+    return fig
+
+
+def wheelset_figures(table, study) -> dict[str, Figure]:
+    """The figures of a wheelset study: one per combination of load, wheel and rail."""
+    rows = [r for r in table.to_pylist() if r.get("status") == "ok" and r.get("side") is not None]
+    keys = [k for k in ("load_N", "wheel", "rail") if k in study.swept()]
+    groups = list(dict.fromkeys(tuple(r[k] for k in keys) for r in rows))
+    figures = {}
+    for group in groups:
+        text = ", ".join(group_label(k, v) for k, v in zip(keys, group))
+        title = study.name + (f", {text}" if keys else f", Q = {group_label('load_N', study.loads[0])} per wheel")
+        name = "wheelset" + ("_" + _file_label(text) if keys else "") + ".png"
+        figures[name] = wheelset_figure([r for r in rows if tuple(r[k] for k in keys) == group], title)
+    return figures
+
+
 def study_figures(table, study, store: StudyStore) -> dict[str, Figure]:
     """Every report figure of a study: file name -> matplotlib Figure (nothing saved)."""
+    if study.kind == "wheelset":
+        return wheelset_figures(table, study)
     data = StudyPlotData(table, study)
     if not data.rows:
         return {}

@@ -19,11 +19,14 @@ import math
 
 import numpy as np
 
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, UsageError
 from ..results import ContactResult, PatchSummary, PressureField
 
 #: Row columns that can be the axis of a study recording, the default first.
 AXIS_COLUMNS = ("shift_mm", "rx_mm", "ry_mm", "load_N")
+#: Study kinds a recording can show (a wheelset study has two wheels per case, which the
+#: study views do not lay out: its figures are the plots, see tcontact.sweep.plots).
+RECORDABLE_KINDS = ("quadratic", "wheel_rail")
 #: Statuses whose rows carry a solution (not converged: the last iterate, flagged in the row).
 SOLVED = ("ok", "not_converged")
 
@@ -66,6 +69,15 @@ def row_result(row: dict, fields: dict, label: str) -> ContactResult:
             contact=p > 0.0,
         )
     return ContactResult(method=label, summary=summary, pressure=pressure, wall_time=row.get("case_wall_s") or 0.0)
+
+
+def check_recordable(study, wanted: bool = True) -> None:
+    """Refuse (:class:`UsageError`, CLI exit 2) a recording of a study kind it cannot show,
+    before any case runs, rather than writing an empty or misleading recording."""
+    if wanted and study.kind not in RECORDABLE_KINDS:
+        raise UsageError(
+            f"a {study.kind} study has no rerun recording (--rrd/--connect/--serve); its figures are the "
+            "plots in OUT/plots (drop --no-plots)")
 
 
 def study_axis(study, axis: str | None = None) -> str:
@@ -191,6 +203,7 @@ def record_study(table, study, root, recording=None, *, fields: bool = True, axi
     """
     if recording is None or table is None or table.num_rows == 0:
         return 0
+    check_recordable(study)
     from ..viz import study as vs
     from ..viz.recording import send_blueprint
     from ..viz.style import pressure_range

@@ -38,6 +38,7 @@ TOML layout (every key optional except the swept load and either rx/ry or shift)
 
 from __future__ import annotations
 
+import csv
 import itertools
 import math
 import os
@@ -49,6 +50,7 @@ from pathlib import Path
 from ..errors import InvalidInputError
 from ..geometry.installation import Installation
 from ..geometry.options import ProfileOptions, options_from_mapping
+from ..geometry.wheelset import WheelsetPosition
 from ..materials import Material
 from ..normal.methods import available_methods
 from ..units import parse_angle, parse_length, parse_ratio, parse_stress, parse_values
@@ -59,7 +61,11 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-SWEEP_KEYS = ("method", "load", "shift", "rx", "ry", "wheel", "rail")
+SWEEP_KEYS = ("method", "load", "shift", "rx", "ry", "wheel", "rail", "y", "yaw", "yaw_per_y", "roll", "positions")
+#: [sweep] keys that make a wheelset study (both wheels of a wheelset at (y, yaw, roll)).
+WHEELSET_KEYS = ("y", "yaw", "yaw_per_y", "roll", "positions")
+#: Header of a wheelset positions CSV file.
+POSITION_COLUMNS = ("y_mm", "yaw_rad", "roll_rad")
 SECTIONS = ("name", "sweep", "installation", "material", "grid", "strip", "output", "wheel_profile", "rail_profile")
 STRIP_KEYS = ("strips",)
 MATERIAL_KEYS = ("young", "poisson", "wheel_young", "wheel_poisson", "rail_young", "rail_poisson")
@@ -93,7 +99,7 @@ class Study:
         name: free text.
         methods: method names.
         loads: normal loads [N].
-        shifts: lateral shifts [m] (wheel/rail studies; empty for quadratic gaps).
+        shifts: lateral shifts [m] (wheel/rail studies; empty for quadratic gaps and wheelsets).
         rx, ry: relative radii [m] (quadratic-gap studies; empty for wheel/rail).
         wheels, rails: profile names or paths (wheel/rail studies).
         installation: sorted (name, SI value) pairs (fields of tcontact.geometry.Installation).
@@ -105,6 +111,8 @@ class Study:
             (see :class:`tcontact.geometry.options.ProfileOptions`).
         csv: also write results.csv.
         plots: write PNG plots.
+        positions: wheelset positions (y [m], yaw [rad], roll [rad] or None = the rigid
+            wheelset's roll) of a wheelset study (kind "wheelset"); empty otherwise.
     """
 
     name: str
@@ -123,10 +131,13 @@ class Study:
     rail_material: Material | None = None
     csv: bool = False
     plots: bool = True
+    positions: tuple[tuple[float, float, float | None], ...] = ()
 
     @property
     def kind(self) -> str:
-        return "quadratic" if self.rx else "wheel_rail"
+        if self.rx:
+            return "quadratic"
+        return "wheelset" if self.positions else "wheel_rail"
 
     def cases(self) -> list[Case]:
         """All cases, in sweep order (outer loops: profiles, radii, load, method; inner: shift)."""
@@ -136,6 +147,12 @@ class Study:
         if self.kind == "quadratic":
             for rx, ry, load, method in itertools.product(self.rx, self.ry, self.loads, self.methods):
                 out.append(Case(method=method, load=load, rx=rx, ry=ry, **common))
+        elif self.kind == "wheelset":
+            for wheel, rail, load, method, position in itertools.product(
+                self.wheels, self.rails, self.loads, self.methods, self.positions
+            ):
+                out.append(Case(method=method, load=load, wheel=wheel, rail=rail, wheelset=position,
+                                profile_options=self.profile_options, **common))
         else:
             for wheel, rail, load, method, shift in itertools.product(
                 self.wheels, self.rails, self.loads, self.methods, self.shifts
@@ -148,6 +165,7 @@ class Study:
         """Parameters with more than one value, as row column name -> values (railway units)."""
         axes = {
             "shift_mm": tuple(s * 1e3 for s in self.shifts),
+            "y_mm": tuple(dict.fromkeys(p[0] * 1e3 for p in self.positions)),
             "load_N": self.loads,
             "rx_mm": tuple(r * 1e3 for r in self.rx),
             "ry_mm": tuple(r * 1e3 for r in self.ry),
@@ -171,6 +189,7 @@ class Study:
                 "ry_mm": [r * 1e3 for r in self.ry],
                 "wheel": list(self.wheels),
                 "rail": list(self.rails),
+                "positions": [[y * 1e3, yaw, "auto" if roll is None else roll] for y, yaw, roll in self.positions],
             },
             "installation_SI": dict(self.installation),
             "profile_options_SI": {body: dict(pairs) for body, pairs in self.profile_options},
@@ -279,6 +298,13 @@ def _sweep_values(sweep: dict, base: Path) -> dict:
         if not q > 0:
             raise InvalidInputError(f"sweep load = {q:g} N must be > 0")
     quadratic = "rx" in sweep or "ry" in sweep
+    if any(k in sweep for k in WHEELSET_KEYS):
+        if quadratic or "shift" in sweep:
+            raise InvalidInputError("a wheelset study (y, yaw, yaw_per_y, roll, positions) takes no shift, rx or ry")
+        out["positions"] = wheelset_positions(sweep, base)
+        out["wheels"] = parse_names(sweep.get("wheel", "S1002"), _parse_profile(base), "sweep wheel")
+        out["rails"] = parse_names(sweep.get("rail", "UIC60"), _parse_profile(base), "sweep rail")
+        return out
     wheel_rail = any(k in sweep for k in ("shift", "wheel", "rail"))
     if quadratic and wheel_rail:
         raise InvalidInputError("a study sweeps either a quadratic gap (rx, ry) or wheel/rail (shift, wheel, rail)")
@@ -299,6 +325,72 @@ def _sweep_values(sweep: dict, base: Path) -> dict:
     out["wheels"] = parse_names(sweep.get("wheel", "S1002"), _parse_profile(base), "sweep wheel")
     out["rails"] = parse_names(sweep.get("rail", "UIC60"), _parse_profile(base), "sweep rail")
     return out
+
+
+def parse_yaw_per_y(text) -> float:
+    """Yaw per lateral displacement [rad/m] from e.g. ``"2.4mrad/mm"`` (angle / length)."""
+    if not isinstance(text, str) or text.count("/") != 1:
+        raise InvalidInputError(
+            f"sweep yaw_per_y = {text!r}: expected an angle per length such as \"2.4mrad/mm\" (CLI --yaw-per-y)")
+    angle, length = text.split("/")
+    return parse_angle(angle.strip(), "sweep yaw_per_y angle") / parse_length("1" + length.strip(), "sweep yaw_per_y length")
+
+
+def read_positions(path: Path) -> tuple[tuple[float, float, float], ...]:
+    """(y [m], yaw [rad], roll [rad]) rows of a CSV file with header ``y_mm,yaw_rad,roll_rad``."""
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.reader(line for line in fh if line.strip() and not line.lstrip().startswith("#")))
+    except OSError as exc:
+        raise InvalidInputError(f"sweep positions file {str(path)!r}: {exc}") from exc
+    if not rows or tuple(c.strip() for c in rows[0]) != POSITION_COLUMNS:
+        raise InvalidInputError(f"sweep positions file {str(path)!r}: the first line must be {','.join(POSITION_COLUMNS)}")
+    out = []
+    for n, row in enumerate(rows[1:], start=2):
+        if len(row) != 3:
+            raise InvalidInputError(f"sweep positions file {str(path)!r} line {n}: expected 3 values, got {row!r}")
+        y, yaw, roll = (_float(v.strip(), f"positions line {n} {c}") for v, c in zip(row, POSITION_COLUMNS))
+        out.append((y * 1e-3, yaw, roll))
+    if not out:
+        raise InvalidInputError(f"sweep positions file {str(path)!r} holds no positions")
+    return tuple(out)
+
+
+def wheelset_positions(sweep: dict, base: Path) -> tuple:
+    """The (y [m], yaw [rad], roll [rad] or None = auto) positions of a wheelset study's [sweep].
+
+    Either ``positions`` (a CSV file, see :func:`read_positions`) or ``y`` (mm) with ``yaw``
+    (angles, every combination) or ``yaw_per_y`` (yaw = k·y), and ``roll`` (one angle or "auto").
+    """
+    if "positions" in sweep:
+        others = [k for k in ("y", "yaw", "yaw_per_y", "roll") if k in sweep]
+        if others:
+            raise InvalidInputError(f"sweep positions (a CSV file) gives y, yaw and roll: drop {', '.join(others)}")
+        if not isinstance(sweep["positions"], str):
+            raise InvalidInputError(f"sweep positions = {sweep['positions']!r} must be a CSV file name")
+        positions = read_positions(base / sweep["positions"])
+    else:
+        if "y" not in sweep:
+            raise InvalidInputError("a wheelset study needs y (mm), e.g. y = \"0:10:0.5\", or positions = \"file.csv\"")
+        ys = parse_values(sweep["y"], "length", "sweep y [mm]")
+        if "yaw" in sweep and "yaw_per_y" in sweep:
+            raise InvalidInputError("give sweep yaw or yaw_per_y, not both")
+        roll_text = sweep.get("roll", "0")
+        roll = None if str(roll_text).strip() == "auto" else parse_angle(roll_text, "sweep roll")
+        if "yaw_per_y" in sweep:
+            k = parse_yaw_per_y(sweep["yaw_per_y"])
+            positions = tuple((y, k * y, roll) for y in ys)
+        else:
+            yaws = parse_values(sweep.get("yaw", "0"), "angle", "sweep yaw [rad]")
+            positions = tuple((y, yaw, roll) for y, yaw in itertools.product(ys, yaws))
+    for y, yaw, roll in positions:
+        try:
+            WheelsetPosition(y, yaw, 0.0 if roll is None else roll)
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"sweep wheelset position: {exc}") from exc
+    if len(set(positions)) != len(positions):
+        raise InvalidInputError("sweep wheelset positions repeat")
+    return positions
 
 
 def _installation(inst: dict, quadratic: bool) -> tuple:
@@ -363,11 +455,18 @@ def _profile_options(data: dict, quadratic: bool) -> tuple:
 
 
 def check_wheel_rail(study: Study) -> None:
-    """Refuse, before any case runs, what every case of a wheel/rail study would fail on: a
-    profile file that is missing or unreadable, an installation value out of its range."""
-    if study.kind != "wheel_rail":
+    """Refuse, before any case runs, what every case of a wheel/rail or wheelset study would
+    fail on: a profile file that is missing or unreadable, an installation value out of its
+    range, an installation roll beside the wheelset's own."""
+    if study.kind == "quadratic":
         return
-    for shift in study.shifts:
+    if study.kind == "wheelset":
+        refused = sorted({"roll", "datum"} & set(dict(study.installation)))
+        if refused:
+            raise InvalidInputError(
+                f"[installation] {', '.join(refused)} do not apply to a wheelset study: the wheelset's roll is "
+                "[sweep] roll (or the positions file), and its wheels sit on the axle")
+    for shift in study.shifts or (0.0,):
         try:
             Installation(**dict(study.installation), shift=shift)
         except InvalidInputError as exc:

@@ -16,6 +16,7 @@ import os
 from ..geometry.gap import solve_wheel_rail
 from ..geometry.installation import Installation
 from ..geometry.options import ProfileOptions
+from ..geometry.wheelset import WheelsetPosition, rigid_roll, solve_wheelset
 
 MM = 1e-3
 
@@ -40,14 +41,20 @@ def installation_of(case) -> Installation:
     return Installation(**dict(case.installation), shift=case.shift)
 
 
+def profiles_of(case) -> tuple:
+    """(wheel, rail) :class:`tcontact.geometry.profiles.Profile` of a wheel/rail or wheelset ``case``."""
+    profile_options = dict(case.profile_options)
+    wheel = _profile(case.wheel, "wheel", profile_digest(case.wheel), profile_options.get("wheel", ()))
+    rail = _profile(case.rail, "rail", profile_digest(case.rail), profile_options.get("rail", ()))
+    return wheel, rail
+
+
 def solve_wheel_rail_case(case, options: dict) -> list:
     """[(ContactResult, extra row columns), ...], one per loaded contact patch of ``case``.
 
     ``options``: keyword options of the method (grid ``settings``, strip ``strips``).
     """
-    profile_options = dict(case.profile_options)
-    wheel = _profile(case.wheel, "wheel", profile_digest(case.wheel), profile_options.get("wheel", ()))
-    rail = _profile(case.rail, "rail", profile_digest(case.rail), profile_options.get("rail", ()))
+    wheel, rail = profiles_of(case)
     result = solve_wheel_rail(
         wheel,
         rail,
@@ -57,6 +64,11 @@ def solve_wheel_rail_case(case, options: dict) -> list:
         method=case.method,
         **options,
     )
+    return patch_columns(result)
+
+
+def patch_columns(result) -> list:
+    """[(ContactResult, extra row columns), ...] of a :class:`tcontact.geometry.gap.WheelRailResult`."""
     totals = {
         "vertical_force_N": result.vertical_force,
         "lateral_force_N": result.lateral_force,
@@ -81,4 +93,46 @@ def solve_wheel_rail_case(case, options: dict) -> list:
                 },
             )
         )
+    return out
+
+
+def wheelset_input_columns(case) -> dict:
+    """The wheelset position of ``case`` as row columns (None for other kinds; roll None when auto)."""
+    if case.wheelset is None:
+        return {"y_mm": None, "yaw_rad": None, "roll_rad": None, "roll_auto": None}
+    y, yaw, roll = case.wheelset
+    return {"y_mm": y / MM, "yaw_rad": yaw, "roll_rad": roll, "roll_auto": roll is None}
+
+
+def wheelset_position(case) -> WheelsetPosition:
+    """The :class:`WheelsetPosition` of a wheelset ``case``; roll None -> the rigid wheelset's
+    roll (:func:`tcontact.geometry.wheelset.rigid_roll`, both wheels touch)."""
+    y, yaw, roll = case.wheelset
+    if roll is None:
+        wheel, rail = profiles_of(case)
+        roll = rigid_roll(wheel, rail, Installation(**dict(case.installation)), y, yaw)
+    return WheelsetPosition(y, yaw, roll)
+
+
+def solve_wheelset_case(case, options: dict) -> list:
+    """[(ContactResult, extra row columns), ...]: both wheels of a wheelset ``case``, right then
+    left, each wheel's patches in order, under the vertical wheel load ``case.load``.
+
+    The extra columns hold what :func:`tcontact.geometry.wheelset.wheelset_records` reports:
+    ``side``, the contact reference point in track coordinates (``x/y/z_contact_mm``), the
+    wheel's vertical and lateral force (track y, + to the right) and the position (with the
+    roll actually used, also when it came from ``roll = "auto"``).
+    """
+    wheel, rail = profiles_of(case)
+    position = wheelset_position(case)
+    track = Installation(**dict(case.installation))
+    results = solve_wheelset(wheel, rail, track, position, load=case.load, e_star=case.e_star,
+                             method=case.method, **options)
+    where = {"y_mm": position.y / MM, "yaw_rad": position.yaw, "roll_rad": position.roll}
+    out = []
+    for result in results:
+        side = {"side": result.side, "lateral_force_N": result.lateral_force, **where}
+        for (res, extra), (x, y, z) in zip(patch_columns(result.solution), result.contact_points_track()):
+            out.append((res, {**extra, **side, "x_contact_mm": x / MM, "y_contact_mm": y / MM,
+                              "z_contact_mm": z / MM}))
     return out
