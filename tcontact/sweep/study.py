@@ -20,6 +20,8 @@ TOML layout (every key optional except the swept load and either rx/ry or shift)
     wheel = "S1002"
     rail = "UIC60"
     # rx = "300,460"  ry = 300   # a quadratic gap instead of wheel/rail
+    # y = "0:10:0.5"  yaw_per_y = "2.4mrad/mm"  roll = "auto"   # a wheelset study instead
+    #   (yaw = "0,2mrad": every y with every yaw; positions = "pos.csv": y_mm,yaw_rad,roll_rad rows)
     [installation]              # passed to the geometry layer (SI after parsing)
     inclination = "1/40"
     [material]
