@@ -135,3 +135,10 @@ def test_installation_roll_refused_and_cli(tmp_path, capsys):
     assert "no rerun recording" in capsys.readouterr().err
     assert not (tmp_path / "x.rrd").exists() and not out.exists()
     assert main(["sweep", "--y", "0", "--yaw", "0.5", "--load", "10kN", "--out", str(out)]) == 3
+
+
+def test_plots_split_yaws_at_the_same_y(tmp_path):
+    study = _study(y="0,2", yaw="0,2mrad", method="hertz")
+    out = run_study(study, tmp_path / "yaws", executor="inline", progress=False)
+    names = sorted(p.name for p in out.out_dir.glob("plots/*.png"))
+    assert names == ["wheelset_yaw0mrad.png", "wheelset_yaw2mrad.png"]

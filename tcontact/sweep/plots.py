@@ -69,6 +69,8 @@ def group_label(key: str, value) -> str:
     """Readable text of one swept value: 60 kN, rx 300 mm, S1002."""
     if key == "load_N":
         return f"{value / 1e3:g} kN"
+    if key.endswith("_rad"):
+        return f"{key[:-4]} {value * 1e3:g} mrad"
     if key.endswith("_mm"):
         return f"{key[:-3]} {value:g} mm"
     return str(value)
@@ -264,10 +266,21 @@ def wheelset_figure(rows: list[dict], title: str) -> Figure:
     return fig
 
 
+def position_group_keys(positions) -> list[str]:
+    """Row columns that split a wheelset study's positions into lines over y: yaw where a y
+    comes with several yaws, and roll where a (y, yaw) comes with several rolls."""
+    keys = []
+    if len({p[0] for p in positions}) < len(positions):
+        keys.append("yaw_rad")
+        if len({p[:2] for p in positions}) < len(positions):
+            keys.append("roll_rad")
+    return keys
+
+
 def wheelset_figures(table, study) -> dict[str, Figure]:
     """The figures of a wheelset study: one per combination of load, wheel and rail."""
     rows = [r for r in table.to_pylist() if r.get("status") == "ok" and r.get("side") is not None]
-    keys = [k for k in ("load_N", "wheel", "rail") if k in study.swept()]
+    keys = [k for k in ("load_N", "wheel", "rail") if k in study.swept()] + position_group_keys(study.positions)
     groups = list(dict.fromkeys(tuple(r[k] for k in keys) for r in rows))
     figures = {}
     for group in groups:
