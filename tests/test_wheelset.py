@@ -213,3 +213,20 @@ def test_cli_cell_sets_the_grid(capsys):
         assert main([*base, "--cell", cell]) == 0
         cells.append(json.loads(capsys.readouterr().out.splitlines()[0]))
     assert [c["cell_mm"][0] for c in cells] == pytest.approx([0.4, 0.2])
+
+
+def test_cli_png_and_fields_hold_both_wheels(tmp_path, capsys):
+    png, npz = tmp_path / "ws.png", tmp_path / "ws.npz"
+    code = main(["wheelset", "--y", "3", "--yaw", "7.2mrad", "--fz", "10kN", "--cell", "0.4mm",
+                 "--png", str(png), "--fields", str(npz)])
+    assert code == 0
+    err = capsys.readouterr().err
+    assert f"wrote {png}" in err and f"wrote {npz}" in err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with np.load(npz) as data:
+        labels = set(data["labels"])
+        assert labels == {"right_0", "left_0"}
+        for label in labels:  # each wheel's pressure field with its coordinates, in MPa and mm
+            assert data[f"{label}_pressure_MPa"].shape == (data[f"{label}_y_mm"].size, data[f"{label}_x_mm"].size)
+            assert data[f"{label}_pressure_MPa"].max() > 100
+    assert main(["wheelset", "--fz", "10kN", "--png", str(tmp_path / "x.jpg")]) == 3

@@ -17,6 +17,7 @@ from ..geometry.wheelset import SIDES, WheelsetPosition, rigid_roll, solve_wheel
 from ..normal.grid import GridSettings
 from ..units import parse_angle, parse_force, parse_length, parse_ratio
 from .common import add_material_arguments, contact_modulus, format_table, print_json
+from .outputs import add_output_arguments, check_output_arguments, write_outputs
 from .profile_options import add_profile_arguments, profiles_from_args
 
 METHODS = ("grid", "strip", "hertz", "kp", "kpec")
@@ -71,6 +72,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--cell", default="0.2mm", help="grid cell size for grid and strip (default 0.2 mm)")
     p.add_argument("--method", default="grid", help=f"one of {', '.join(METHODS)} (default grid)")
     p.add_argument("--json", action="store_true", help="one JSON object per patch and one total per side")
+    add_output_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -87,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
     method = args.method.strip()
     if method not in METHODS:
         raise InvalidInputError(f"--method {args.method!r}: use one of {', '.join(METHODS)}")
+    check_output_arguments(args)
     wheel, rail = profiles_from_args(args)
     track = _track(args)
     y, yaw = parse_length(args.y, "--y"), parse_angle(args.yaw, "--yaw")
@@ -104,8 +107,14 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         for row in rows:
             print_json(row)
-        return 0
-    print(format_table([r for r in rows if r["patch"] != "total"], COLUMNS))
-    print()
-    print(format_table([r for r in rows if r["patch"] == "total"], TOTAL_COLUMNS))
+    else:
+        print(format_table([r for r in rows if r["patch"] != "total"], COLUMNS))
+        print()
+        print(format_table([r for r in rows if r["patch"] == "total"], TOTAL_COLUMNS))
+    # --png / --fields: both wheels' patches side by side (right first).
+    patches = [[(f"{w.side}_{k}", r)] for w in results for k, r in enumerate(w.solution.results)]
+    title = (f"wheelset y = {y * 1e3:+g} mm, yaw = {yaw * 1e3:+.4g} mrad, roll = {roll * 1e3:+.4g} mrad, "
+             f"F_z = {parse_force(args.fz, '--fz') / 1e3:g} kN per wheel, {method}")
+    write_outputs(args, patches, title=title,
+                  patch_titles=[f"{w.side} wheel, patch {k}" for w in results for k in range(len(w.solution.results))])
     return 0
