@@ -230,3 +230,15 @@ def test_cli_png_and_fields_hold_both_wheels(tmp_path, capsys):
             assert data[f"{label}_pressure_MPa"].shape == (data[f"{label}_y_mm"].size, data[f"{label}_x_mm"].size)
             assert data[f"{label}_pressure_MPa"].max() > 100
     assert main(["wheelset", "--fz", "10kN", "--png", str(tmp_path / "x.jpg")]) == 3
+
+
+def test_cli_rrd_records_both_wheels(tmp_path, capsys):
+    import rerun as rr
+
+    path = tmp_path / "ws.rrd"
+    assert main(["wheelset", "--y", "3", "--fz", "10kN", "--cell", "0.4mm", "--rrd", str(path)]) == 0
+    entities = set(rr.chunk.RrdReader(str(path)).store().schema().entity_paths())
+    for side in ("right_0", "left_0"):
+        assert f"/contact/{side}/pressure" in entities and f"/surface/{side}" in entities
+    assert "/summary" in entities
+    assert main(["wheelset", "--fz", "10kN", "--rrd", str(tmp_path / "x.txt")]) == 3

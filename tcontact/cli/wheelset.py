@@ -16,6 +16,7 @@ from ..geometry.installation import Installation
 from ..geometry.wheelset import SIDES, WheelsetPosition, rigid_roll, solve_wheelset, wheelset_records
 from ..normal.grid import GridSettings
 from ..units import parse_angle, parse_force, parse_length, parse_ratio
+from ..viz.recording import SolveRecorder, add_recording_arguments, recording_from_args
 from .common import add_material_arguments, contact_modulus, format_table, print_json
 from .outputs import add_output_arguments, check_output_arguments, write_outputs
 from .profile_options import add_profile_arguments, profiles_from_args
@@ -73,6 +74,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--method", default="grid", help=f"one of {', '.join(METHODS)} (default grid)")
     p.add_argument("--json", action="store_true", help="one JSON object per patch and one total per side")
     add_output_arguments(p)
+    add_recording_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -117,4 +119,19 @@ def run(args: argparse.Namespace) -> int:
              f"F_z = {parse_force(args.fz, '--fz') / 1e3:g} kN per wheel, {method}")
     write_outputs(args, patches, title=title,
                   patch_titles=[f"{w.side} wheel, patch {k}" for w in results for k in range(len(w.solution.results))])
+    record_wheelset(args, patches, title=title, rows=rows)
     return 0
+
+
+def record_wheelset(args: argparse.Namespace, patches, *, title: str, rows: list[dict]) -> None:
+    """--rrd/--connect/--serve: every patch of both wheels (``contact/right_0``, ``contact/left_0``,
+    …) with its surface and convergence, the summary with the totals per side, the blueprint."""
+    with recording_from_args(args) as rec:
+        if rec is None:
+            return
+        recorder = SolveRecorder(rec)
+        for (label, result), in patches:
+            recorder.add(result, name=label)
+        totals = {f"{r['side']}: F_z / F_y [N]": f"{r['vertical_force_N']:.1f} / {r['lateral_force_N']:+.1f}"
+                  for r in rows if r["patch"] == "total"}
+        recorder.finish(totals, title=title)
