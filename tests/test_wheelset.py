@@ -250,3 +250,32 @@ def test_cli_flags_untrusted_curvature_like_the_single_wheel(tmp_path, capsys):
         assert main(["wheelset", "--y", "3", "--yaw", "2mrad", "--fz", "80kN", "--method", "hertz", "--json"]) == 0
     rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     assert all(r["curvature_trusted"] is True for r in rows if r["patch"] != "total")
+
+
+def test_cli_png_and_fields_hold_both_wheels(tmp_path, capsys):
+    png, npz = tmp_path / "ws.png", tmp_path / "ws.npz"
+    code = main(["wheelset", "--y", "3", "--yaw", "7.2mrad", "--fz", "10kN", "--cell", "0.4mm",
+                 "--png", str(png), "--fields", str(npz)])
+    assert code == 0
+    err = capsys.readouterr().err
+    assert f"wrote {png}" in err and f"wrote {npz}" in err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with np.load(npz) as data:
+        labels = set(data["labels"])
+        assert labels == {"right_0", "left_0"}
+        for label in labels:  # each wheel's pressure field with its coordinates, in MPa and mm
+            assert data[f"{label}_pressure_MPa"].shape == (data[f"{label}_y_mm"].size, data[f"{label}_x_mm"].size)
+            assert data[f"{label}_pressure_MPa"].max() > 100
+    assert main(["wheelset", "--fz", "10kN", "--png", str(tmp_path / "x.jpg")]) == 3
+
+
+def test_cli_rrd_records_both_wheels(tmp_path, capsys):
+    import rerun as rr
+
+    path = tmp_path / "ws.rrd"
+    assert main(["wheelset", "--y", "3", "--fz", "10kN", "--cell", "0.4mm", "--rrd", str(path)]) == 0
+    entities = set(rr.chunk.RrdReader(str(path)).store().schema().entity_paths())
+    for side in ("right_0", "left_0"):
+        assert f"/contact/{side}/pressure" in entities and f"/surface/{side}" in entities
+    assert "/summary" in entities
+    assert main(["wheelset", "--fz", "10kN", "--rrd", str(tmp_path / "x.txt")]) == 3
