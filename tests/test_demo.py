@@ -11,7 +11,8 @@ from tcontact.cli import main
 
 def test_demo_writes_report_tables_plots_and_recordings(tmp_path, capsys):
     out = tmp_path / "demo"
-    status = main(["demo", "--out", str(out), "--shifts=0:1:1", "--loads", "100kN", "--cell", "0.2mm", "--no-progress"])
+    status = main(["demo", "--out", str(out), "--shifts=0:1:1", "--loads", "100kN", "--cell", "0.2mm",
+                   "--wheelset-y", "0:10:10", "--no-progress"])
     assert status == 0
     report = (out / "report.md").read_text()
     for heading in ("Tab. 1", "S1002 on UIC60", "non-elliptic"):
@@ -37,6 +38,14 @@ def test_demo_writes_report_tables_plots_and_recordings(tmp_path, capsys):
     for image in images:
         assert (out / image).stat().st_size > 10_000, image
     assert "wrote" in capsys.readouterr().out
+    # Part 4: the Manchester wheelset study; at y = 10 mm (yaw 24 mrad) the rigid
+    # wheelset's roll against the benchmark's input table (-11.26 mrad, Shackleton & Iwnicki 2008).
+    assert "## 4. A wheelset" in report
+    rows = pq.read_table(out / "wheelset" / "results.parquet").to_pylist()
+    assert {(r["side"], r["y_mm"]) for r in rows} >= {("right", 0.0), ("left", 0.0), ("right", 10.0), ("left", 10.0)}
+    roll = {r["y_mm"]: r["roll_rad"] for r in rows}
+    assert roll[10.0] * 1e3 == pytest.approx(-11.26, rel=0.01) and roll[0.0] == pytest.approx(0.0, abs=1e-7)
+    assert "| 10.0 | 24.00 |" in report and (out / "wheelset" / "plots" / "wheelset.png").stat().st_size > 10_000
 
 
 @pytest.mark.parametrize(

@@ -28,21 +28,23 @@ def add_parser(subparsers) -> None:
     p.add_argument("--shifts", default="-10:10:1", help="lateral shifts of the study, mm (default -10:10:1)")
     p.add_argument("--loads", default="60kN,100kN", help="wheel loads of the study (default 60kN,100kN)")
     p.add_argument("--cell", default="0.05mm", help="grid cell of the Tab. 1 reference solutions (default 0.05 mm)")
+    p.add_argument("--wheelset-y", default="0:10:0.5",
+                   help="wheelset displacements of the Manchester A-2.2 study, mm (default 0:10:0.5)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
 
 def _step(number: int, text: str) -> None:
-    print(f"{number}/3 {text}", flush=True)
+    print(f"{number}/4 {text}", flush=True)
 
 
 def run(args: argparse.Namespace) -> int:
-    plan = demo_plan(args.out, args.shifts, args.loads, args.cell)
+    plan = demo_plan(args.out, args.shifts, args.loads, args.cell, args.wheelset_y)
     result = run_demo(plan, progress=not args.no_progress, on_step=_step)
     tab1_text = format_table(result.tab1_rows, TABLE_1_COLUMNS)
     print(tab1_text)
     print(result.study_table, flush=True)
     report = write_report(plan, result, tab1_text)
-    print(f"wrote {report} (and tab1.csv, study/, study.rrd, {', '.join(p.name for p in result.detail_files)}) "
+    print(f"wrote {report} (and tab1.csv, study/, study.rrd, {', '.join(p.name for p in result.detail_files)}, wheelset/) "
           f"in {result.total_s:.1f} s")
     return 0

@@ -8,6 +8,8 @@ writes into the output folder:
   fields, the report plots of :mod:`tcontact.sweep.plots`) and ``study.rrd``, its recording
   (:func:`tcontact.sweep.recording.record_study`), made only once the study has finished;
 * ``patch_shift+3mm_100kN.png`` / ``.rrd``: the +3 mm, 100 kN patch (grid, strip, Hertz);
+* ``wheelset/``: the Manchester benchmark's case A-2.2 as a wheelset study
+  (:mod:`tcontact.sweep.manchester`), its plots and table;
 * ``report.md`` tying them together.
 """
 
@@ -30,6 +32,7 @@ from ..units import parse_length
 from ..viz.recording import recording_from_args, write_rrd
 from .comparison import main_patch_rows
 from .execute import StudyReport, run_study
+from .manchester import manchester_study, manchester_table
 from .paper import PAPER_METHODS, paper_study, table_1
 from .recording import record_study
 from .store import write_rows_csv
@@ -47,9 +50,10 @@ class DemoPlan:
     cell: float
     cell_text: str
     study: Study
+    wheelset: Study
 
 
-def demo_plan(out: str, shifts: str, loads: str, cell: str) -> DemoPlan:
+def demo_plan(out: str, shifts: str, loads: str, cell: str, wheelset_y: str = "0:10:0.5") -> DemoPlan:
     """Check every demo input (raises InvalidInputError naming the option) before any work."""
     path = Path(out)
     if path.exists() and not path.is_dir():
@@ -59,7 +63,7 @@ def demo_plan(out: str, shifts: str, loads: str, cell: str) -> DemoPlan:
         raise InvalidInputError(f"--cell {cell!r}: the grid cell must be > 0 mm")
     load_list = [v.strip() for v in loads.split(",") if v.strip()]
     study = paper_study(shifts=shifts, loads=load_list, methods=PAPER_METHODS)
-    return DemoPlan(out=path, cell=size, cell_text=cell, study=study)
+    return DemoPlan(out=path, cell=size, cell_text=cell, study=study, wheelset=manchester_study(wheelset_y))
 
 
 def study_table(rows: list[dict], methods=PAPER_METHODS) -> str:
@@ -139,12 +143,13 @@ class DemoResult:
     tab1_s: float
     total_s: float
     report: Path
+    wheelset: StudyReport
 
 
 def run_demo(plan: DemoPlan, *, progress: bool = True, on_step=None) -> DemoResult:
     """Compute everything of the demo into ``plan.out`` (then :func:`write_report` writes report.md).
 
-    ``on_step(number, text)`` is called as each of the three parts starts.
+    ``on_step(number, text)`` is called as each of the four parts starts.
     """
     step = on_step or (lambda number, text: None)
     start = time.perf_counter()
@@ -163,7 +168,10 @@ def run_demo(plan: DemoPlan, *, progress: bool = True, on_step=None) -> DemoResu
         table = study_table(report.table.to_pylist())
         step(3, "the +3 mm patch in detail")
         detail = detail_patch(plan.out)
-    return DemoResult(rows, report, table, detail, tab1_s, time.perf_counter() - start, plan.out / "report.md")
+        step(4, "Manchester benchmark A-2.2: a wheelset study")
+        wheelset = run_study(plan.wheelset, plan.out / "wheelset", progress=progress, overwrite=True)
+    return DemoResult(rows, report, table, detail, tab1_s, time.perf_counter() - start, plan.out / "report.md",
+                      wheelset)
 
 
 def report_plots(study_dir: Path) -> list[Path]:
@@ -216,5 +224,24 @@ def report_markdown(plan: DemoPlan, result: DemoResult, tab1_text: str) -> str:
         f"![pressure]({result.detail_files[0].name})",
         "",
         f"Recording: `{result.detail_files[1].name}`.",
+        "",
+        *wheelset_section(result.wheelset),
     ]
     return "\n".join(lines) + "\n"
+
+
+def wheelset_section(report: StudyReport) -> list[str]:
+    """Part 4 of report.md: the Manchester A-2.2 wheelset study."""
+    rows = report.table.to_pylist() if report.table is not None else []
+    return [
+        "## 4. A wheelset: the Manchester contact benchmark, case A-2.2",
+        "",
+        "Built-in S1002 on 60E1, y = 0…10 mm with yaw 2.4 mrad per mm, roll of the rigid wheelset "
+        "against the benchmark's input table, 10 kN on each wheel, G = 82 GPa, ν = 0.28, 0.2 mm cells; "
+        f"{report.total} cases in {report.wall_s:.1f} s. Per wheel its patch of largest normal force; "
+        "x is the contact point's position along the track. Rows in `wheelset/results.parquet`.",
+        "",
+        manchester_table(rows),
+        "",
+        *[f"![{p.stem}](wheelset/plots/{p.name})" for p in sorted((report.out_dir / "plots").glob("wheelset*.png"))],
+    ]
