@@ -241,4 +241,5 @@ def test_cli_rrd_records_both_wheels(tmp_path, capsys):
     for side in ("right_0", "left_0"):
         assert f"/contact/{side}/pressure" in entities and f"/surface/{side}" in entities
     assert "/summary" in entities
+    assert {"/profiles/right_wheel", "/profiles/left_rail", "/profiles/contact_points"} <= entities
     assert main(["wheelset", "--fz", "10kN", "--rrd", str(tmp_path / "x.txt")]) == 3

@@ -58,7 +58,7 @@ def log_profiles(
             f"{ent.PROFILES}/{ent.part(name)}",
             rr.LineStrips2D(
                 [_points_mm(name, y, z)],
-                colors=[PROFILE_COLORS.get(name, (200, 200, 200))],
+                colors=[PROFILE_COLORS.get(name.rsplit("_", 1)[-1], (200, 200, 200))],
                 radii=rr.Radius.ui_points(1.5),
                 labels=[name],
             ),
@@ -118,3 +118,25 @@ def log_contact_search(
         labels=labels if points else None,
         static=static,
     )
+
+
+def log_wheelset_profiles(wheels, recording: rr.RecordingStream | None = None, *, samples: int = 800) -> None:
+    """Log both wheels and rails of a wheelset with their contact points in track coordinates.
+
+    ``wheels``: ``tcontact.geometry.wheelset.WheelResult`` objects (duck-typed: ``side``,
+    ``sign``, ``rail_crown_y`` [m] and ``solution.search`` with the placed wheel and rail of
+    that side's wheel frame). Track y = sign · (rail crown y + wheel-frame y), so the left
+    side, solved mirrored, is drawn where it is. Entities ``profiles/{side}_wheel``,
+    ``profiles/{side}_rail`` and ``profiles/contact_points`` (labels "right point 0", …).
+    """
+    profiles, points, labels = {}, [], []
+    for wheel in wheels:
+        search = wheel.solution.search
+        for body in ("wheel", "rail"):
+            y, z = placed_profile_points(getattr(search, body), samples)
+            profiles[f"{wheel.side}_{body}"] = (wheel.sign * (wheel.rail_crown_y + y), z)
+        for p in search.points:
+            points.append((wheel.sign * (wheel.rail_crown_y + p.y_track), p.z_track))
+            labels.append(f"{wheel.side} point {p.index}")
+    log_profiles(profiles, recording, contact_points=np.array(points) if points else None,
+                 labels=labels if points else None)

@@ -16,6 +16,7 @@ from ..geometry.installation import Installation
 from ..geometry.wheelset import SIDES, WheelsetPosition, rigid_roll, solve_wheelset, wheelset_records
 from ..normal.grid import GridSettings
 from ..units import parse_angle, parse_force, parse_length, parse_ratio
+from ..viz.profiles import log_wheelset_profiles
 from ..viz.recording import SolveRecorder, add_recording_arguments, recording_from_args
 from .common import add_material_arguments, contact_modulus, format_table, print_json
 from .outputs import add_output_arguments, check_output_arguments, write_outputs
@@ -119,19 +120,21 @@ def run(args: argparse.Namespace) -> int:
              f"F_z = {parse_force(args.fz, '--fz') / 1e3:g} kN per wheel, {method}")
     write_outputs(args, patches, title=title,
                   patch_titles=[f"{w.side} wheel, patch {k}" for w in results for k in range(len(w.solution.results))])
-    record_wheelset(args, patches, title=title, rows=rows)
+    record_wheelset(args, results, patches, title=title, rows=rows)
     return 0
 
 
-def record_wheelset(args: argparse.Namespace, patches, *, title: str, rows: list[dict]) -> None:
+def record_wheelset(args: argparse.Namespace, results, patches, *, title: str, rows: list[dict]) -> None:
     """--rrd/--connect/--serve: every patch of both wheels (``contact/right_0``, ``contact/left_0``,
-    …) with its surface and convergence, the summary with the totals per side, the blueprint."""
+    …) with its surface and convergence, both wheels and rails with the contact points in track
+    coordinates, the summary with the totals per side, the blueprint."""
     with recording_from_args(args) as rec:
         if rec is None:
             return
         recorder = SolveRecorder(rec)
         for (label, result), in patches:
             recorder.add(result, name=label)
+        log_wheelset_profiles(results, rec)
         totals = {f"{r['side']}: F_z / F_y [N]": f"{r['vertical_force_N']:.1f} / {r['lateral_force_N']:+.1f}"
                   for r in rows if r["patch"] == "total"}
-        recorder.finish(totals, title=title)
+        recorder.finish(totals, title=title, profiles=True)
