@@ -39,6 +39,7 @@ from tcontact.errors import TContactError
 from tcontact.geometry import Installation, s1002, solve_wheel_rail, uic60
 from tcontact.normal.methods import NormalProblem, solve
 from tcontact.normal.strip import StripSettings, solve_strip
+from tcontact.sweep.paper import PAPER_TABLE_1
 
 ROOT = Path(__file__).resolve().parents[1]
 STORE = ROOT / "benchmarks" / "results" / "accuracy.json"
@@ -57,13 +58,9 @@ REFINEMENT = {"300/300": (0.3, 0.3), "460/300": (0.46, 0.3)}
 REFINEMENT_N = (128, 256, 512, 1024)
 STRIP_COUNTS = (5, 11, 21, 31, 41, 61)
 
-#: Lack & Gerlici, Tab. 1 (Q = 100 kN, E = 2.1e5 MPa, ν = 0.277): (R1, R2) [mm] -> method ->
-#: (full axes 2a, 2b [mm], area [mm²], p_max [MPa]), as printed.
-PAPER_TAB1 = {
-    (300, 300): {"hertz": (11.65, 11.65, 106.7, 1406.2), "strip": (11.33, 11.25, 101.2, 1582.0)},
-    (460, 300): {"hertz": (14.47, 10.89, 123.7, 1212.5), "strip": (13.66, 10.61, 115.1, 1402.0)},
-    (625, 300): {"hertz": (16.91, 10.42, 138.39, 1083.9), "strip": (15.54, 10.14, 125.8, 1289.0)},
-}
+#: Lack & Gerlici, Tab. 1 as printed: (R1, R2) [mm] -> method -> (2a, 2b [mm], area [mm²],
+#: p_max [MPa]); one copy, in the package (tcontact.sweep.paper).
+PAPER_TAB1 = {(int(r1), int(r2)): rows for (r1, r2), rows in PAPER_TABLE_1.items()}
 
 
 # --------------------------------------------------------------------------------------
