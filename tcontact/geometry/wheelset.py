@@ -224,7 +224,12 @@ class WheelLocus(PlacedProfile):
         # The patch's normal clearance is the exact gap's minimum (the tables' is the lateral
         # section's); the touching patch's is 0 up to the Newton tolerance.
         values["normal_clearance"] = max(exact.minimum[2], 0.0)
-        return YawedWheelRailGap(**values, wheel=self, rail=rail)
+        final = YawedWheelRailGap(**values, wheel=self, rail=rail)
+        # Frame, rail distances and minimum do not depend on the clearance: keep them rather
+        # than solve the minimum a second time.
+        for name in ("frame", "rail_distance", "minimum"):
+            final.__dict__[name] = exact.__dict__[name]
+        return final
 
 
 @dataclass(frozen=True, eq=False)
