@@ -155,21 +155,24 @@ def test_a_plain_callable_gap_needs_a_window(taichi_cpu, e_star):
 
 
 def test_output_files_are_written_whole_or_not_at_all(tmp_path, monkeypatch):
-    from tcontact.cli.common import write_text_atomic
+    """An output option's path is checked first (check_output_file), then written through
+    tcontact.files (temporary name + rename), as compare --csv, the demo and --png do."""
+    from tcontact.cli.common import check_output_file
     from tcontact.errors import InvalidInputError
+    from tcontact.files import atomic_write_text
 
-    target = write_text_atomic(tmp_path / "sub" / "rows.csv", "a,b\n1,2\n", "--csv")
+    target = atomic_write_text(check_output_file(str(tmp_path / "sub" / "rows.csv"), "--csv"), "a,b\n1,2\n")
     assert target.read_text() == "a,b\n1,2\n"
     with pytest.raises(InvalidInputError, match="is a directory"):
-        write_text_atomic(tmp_path, "x", "--csv")
+        check_output_file(str(tmp_path), "--csv")
     with pytest.raises(InvalidInputError, match="is a file, not a folder"):
-        write_text_atomic(target / "x.csv", "x", "--csv")
+        check_output_file(str(target / "x.csv"), "--csv")
 
     def full_disk(src, dst):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
     monkeypatch.setattr("tcontact.files.os.replace", full_disk)
     with pytest.raises(InvalidInputError, match="No space left") as info:
-        write_text_atomic(tmp_path / "new.csv", "x", "--csv")
+        atomic_write_text(check_output_file(str(tmp_path / "new.csv"), "--csv"), "x")
     assert str(tmp_path / "new.csv") in str(info.value)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["sub"]  # neither the file nor a temporary

@@ -11,7 +11,6 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import InvalidInputError, NotConvergedError
-from ..files import FileWriteError, atomic_write_text
 from ..materials import Material, combined_modulus
 from ..units import KINDS, parse_quantity
 
@@ -101,16 +100,6 @@ def check_output_file(path: str, what: str) -> Path:
                 raise InvalidInputError(f"{what} {path!r}: the folder {str(parent)!r} is not writable")
             break
     return target
-
-
-def write_text_atomic(path: str | Path, text: str, what: str) -> Path:
-    """Check ``path`` as the output of option ``what`` and write ``text`` to it whole or not at
-    all (:func:`tcontact.files.atomic_write_text`); faults are InvalidInputError naming both."""
-    target = check_output_file(str(path), what)
-    try:
-        return atomic_write_text(target, text)
-    except FileWriteError as exc:
-        raise InvalidInputError(f"{what}: {exc}") from exc
 
 
 def print_json(obj) -> None:
