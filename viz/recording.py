@@ -62,6 +62,16 @@ def prepare_rrd_path(path, what: str = "recording path") -> Path:
     return path
 
 
+def check_recording_arguments(args: argparse.Namespace) -> None:
+    """Refuse --serve beside --rrd/--connect and an --rrd name without .rrd (InvalidInputError),
+    so a command can check before it computes anything; :func:`recording_from_args` checks too."""
+    rrd = getattr(args, "rrd", None)
+    if getattr(args, "serve", False) and (rrd or getattr(args, "connect", None)):
+        raise InvalidInputError("--serve cannot be combined with --rrd or --connect: give one of them")
+    if rrd and Path(rrd).suffix != ".rrd":
+        raise InvalidInputError(f"--rrd {rrd!r}: the recording file name must end in .rrd")
+
+
 def recording_requested(args: argparse.Namespace) -> bool:
     return bool(getattr(args, "rrd", None) or getattr(args, "connect", None) or getattr(args, "serve", False))
 
@@ -79,9 +89,8 @@ def recording_from_args(args: argparse.Namespace, *, application_id: str = APPLI
         return
     import rerun as rr
 
+    check_recording_arguments(args)
     rrd = getattr(args, "rrd", None)
-    if getattr(args, "serve", False) and (rrd or getattr(args, "connect", None)):
-        raise InvalidInputError("--serve cannot be combined with --rrd or --connect: give one of them")
     if rrd:
         prepare_rrd_path(rrd, "--rrd")
     rec = rr.RecordingStream(application_id)

@@ -14,6 +14,7 @@ from pathlib import Path
 from ..errors import InvalidInputError
 from ..fields_export import FORMATS, stress_csv_path, write_fields
 from ..subsurface import parse_depths
+from ..viz.recording import check_recording_arguments
 from .common import check_output_file, option
 
 
@@ -34,11 +35,7 @@ def add_output_arguments(p: argparse.ArgumentParser) -> None:
 def check_output_arguments(args: argparse.Namespace) -> None:
     """Refuse bad --png/--fields/--rrd file names before anything is solved (exit status 3)."""
 
-    rrd = getattr(args, "rrd", None)
-    if rrd and Path(rrd).suffix != ".rrd":
-        raise InvalidInputError(f"--rrd {rrd!r}: the recording file name must end in .rrd")
-    if getattr(args, "serve", False) and (rrd or getattr(args, "connect", None)):
-        raise InvalidInputError("--serve cannot be combined with --rrd or --connect: give one of them")
+    check_recording_arguments(args)
     for name in ("png", "fields"):
         if getattr(args, name, None):
             check_output_file(getattr(args, name), f"--{name}")
