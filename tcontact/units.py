@@ -150,7 +150,7 @@ def parse_angle(text: str | float, what: str = "angle") -> float:
     return parse_quantity(text, "angle", what)
 
 
-def _range_unit(text: str, qkind: QuantityKind) -> tuple[str, str]:
+def _range_unit(text: str) -> tuple[str, str]:
     """Split a unit written once after a whole range (``0:10:0.25mm``) from its numbers."""
     last = text.rsplit(":", 1)[-1]
     match = _QUANTITY.match(last)
@@ -165,7 +165,7 @@ def _range_unit(text: str, qkind: QuantityKind) -> tuple[str, str]:
 
 
 def _expand_range(text: str, qkind: QuantityKind, what: str) -> list[float]:
-    body, shared_unit = _range_unit(text, qkind)
+    body, shared_unit = _range_unit(text)
     parts = body.split(":")
     if len(parts) != 3:
         raise InvalidInputError(f"{what}: range {text!r} must be START:STOP:STEP (stop included), e.g. -10:10:1")

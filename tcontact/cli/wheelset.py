@@ -126,7 +126,8 @@ def run(args: argparse.Namespace) -> int:
     position = WheelsetPosition(y, yaw, roll)
     sides = SIDES if args.side == "both" else (args.side,)
     options = {"settings": GridSettings(cell=parse_length(args.cell, "--cell"))} if method == "grid" else {}
-    results = solve_wheelset(wheel, rail, track, position, load=parse_force(args.fz, "--fz"),
+    fz = parse_force(args.fz, "--fz")
+    results = solve_wheelset(wheel, rail, track, position, load=fz,
                              e_star=contact_modulus(args), sides=sides, method=method, **options)
     rows = wheelset_records(results, position)
     print_flagged_rows(rows, method)
@@ -140,7 +141,7 @@ def run(args: argparse.Namespace) -> int:
     # --png / --fields: both wheels' patches side by side (right first).
     patches = [[(f"{w.side}_{k}", r)] for w in results for k, r in enumerate(w.solution.results)]
     title = (f"wheelset y = {y * 1e3:+g} mm, yaw = {yaw * 1e3:+.4g} mrad, roll = {roll * 1e3:+.4g} mrad, "
-             f"F_z = {parse_force(args.fz, '--fz') / 1e3:g} kN per wheel, {method}")
+             f"F_z = {fz / 1e3:g} kN per wheel, {method}")
     write_outputs(args, patches, title=title,
                   patch_titles=[f"{w.side} wheel, patch {k}" for w in results for k in range(len(w.solution.results))])
     record_wheelset(args, results, patches, title=title, rows=rows)
