@@ -18,15 +18,18 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from tcontact.cli import main
 from tcontact.geometry import Installation, circle_profile, contact_search, load_profile, s1002, solve_wheel_rail, uic60
 from tcontact.geometry.trust import UntrustedCurvatureWarning
 from tcontact.geometry.wheelset import (
+    ROLL_TOLERANCE,
     WheelsetPosition,
     rigid_roll,
     solve_wheel,
     solve_wheelset,
+    wheel_drop,
     wheel_search,
     wheelset_records,
 )
@@ -140,6 +143,36 @@ def test_rigid_roll_reproduces_the_manchester_benchmark(k, rel):
     y = k * 0.5e-3
     roll = rigid_roll(wheel, rail, Installation(), y, 2.4 * y)
     assert roll * 1e3 == pytest.approx(BENCHMARK_ROLL_MRAD[k], rel=rel)
+
+
+def benchmark_profiles():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # point profiles' curvature notices are not the subject
+        return (load_profile(DATA / "MBench_S1002_v3.prw", "wheel"),
+                load_profile(DATA / "MBench_UIC60_v3.prr", "rail", inclination=1 / 40))
+
+
+@pytest.mark.parametrize("y_mm", [3.0, 6.5, 9.0])
+def test_rigid_roll_secant_finds_the_root_brent_finds(y_mm):
+    """The secant search of rigid_roll against Brent's method on the whole ±30 mrad bracket
+    (what rigid_roll did before) run to 1e-13 rad: the same root within the stated tolerance,
+    on the tread (3 mm), where the left wheel's contact jumps to the flange (6.5 mm) and in
+    flange contact (9 mm)."""
+    wheel, rail = benchmark_profiles()
+    y, yaw, track = y_mm * 1e-3, 2.4 * y_mm * 1e-3, Installation()
+
+    def mismatch(roll):
+        pos = WheelsetPosition(y, yaw, roll)
+        return wheel_drop(wheel, rail, track, pos, "right") - wheel_drop(wheel, rail, track, pos, "left")
+
+    exact = brentq(mismatch, -0.03, 0.03, xtol=1e-13)
+    assert abs(rigid_roll(wheel, rail, track, y, yaw) - exact) <= ROLL_TOLERANCE
+
+
+def test_rigid_roll_of_a_centred_wheelset_is_zero():
+    """The mirror symmetry: at y = 0 without yaw both wheels touch unrolled."""
+    wheel, rail = benchmark_profiles()
+    assert rigid_roll(wheel, rail, Installation(), 0.0, 0.0) == 0.0
 
 
 def test_both_wheels_carry_their_load_and_mirror_at_the_centre():
