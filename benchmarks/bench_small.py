@@ -140,13 +140,13 @@ def timed(fn, *args, **kwargs):
 
 def one_case(load_steps: tuple[float, float]) -> dict:
     """The parts of the y = 3 mm case, cold caches, then a load step (part 1 of the doc)."""
+    from tcontact.casework import wheel_rail as wr
+    from tcontact.casework.cases import prepare_worker
     from tcontact.geometry import wheelset
     from tcontact.geometry.gap import wheel_rail_patches
     from tcontact.geometry.installation import Installation
     from tcontact.halfspace import convolution
     from tcontact.sweep import run_case, study_from_mapping
-    from tcontact.sweep import wheel_rail as wr
-    from tcontact.sweep.cases import prepare_worker
 
     prepare_worker()
     cases = {c.load: c for c in study_from_mapping(study_mapping(list(load_steps))).cases()
@@ -192,12 +192,12 @@ def warm_starts(loads_kn: list[float]) -> dict:
     max |Δp| / p_max between the two."""
     import numpy as np
 
+    from tcontact.casework import wheel_rail as wr
     from tcontact.geometry import wheelset
     from tcontact.geometry.gap import wheel_rail_patches
     from tcontact.geometry.installation import Installation
     from tcontact.normal.grid import solve_grid
     from tcontact.sweep import study_from_mapping
-    from tcontact.sweep import wheel_rail as wr
 
     case = next(c for c in study_from_mapping(study_mapping(loads_kn)).cases() if abs(c.wheelset[0] - 3e-3) < 1e-12)
     settings = case.grid.settings()

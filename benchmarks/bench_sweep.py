@@ -77,7 +77,7 @@ class WarmCluster:
     def __init__(self, workers: int):
         from distributed import Client, LocalCluster
 
-        from tcontact.sweep.cases import prepare_worker
+        from tcontact.casework.cases import prepare_worker
         from tcontact.sweep.execute import _worker_environment
 
         with _worker_environment(workers):
@@ -96,7 +96,7 @@ class WarmCluster:
 CEILING_SCRIPT = """
 import sys, time
 from tcontact.sweep import run_case
-from tcontact.sweep.cases import prepare_worker
+from tcontact.casework.cases import prepare_worker
 sys.path.insert(0, {bench!r})
 from bench_sweep import grid_study
 prepare_worker()
@@ -144,7 +144,7 @@ def main() -> int:
     args = ap.parse_args()
 
     from tcontact import files
-    from tcontact.sweep.cases import prepare_worker
+    from tcontact.casework.cases import prepare_worker
 
     prepare_worker()
     timed(hertz_study(2), executor="inline")  # imports (pyarrow, matplotlib) outside the clock

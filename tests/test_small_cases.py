@@ -12,12 +12,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tcontact.casework import wheel_rail as wr
 from tcontact.geometry import wheelset
 from tcontact.geometry.installation import Installation
 from tcontact.geometry.profiles import rail_60e2, s1002, uic60
 from tcontact.geometry.search import placed_drop, search_placed
 from tcontact.sweep import chunk_cases, run_case, study_from_mapping
-from tcontact.sweep import wheel_rail as wr
 
 
 @pytest.mark.parametrize("profile", [s1002(), uic60(), rail_60e2()], ids=lambda p: p.name)

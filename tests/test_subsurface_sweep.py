@@ -11,12 +11,12 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from tcontact import STEEL, combined_modulus, hertz_exact
+from tcontact.casework.cases import CaseResult, input_columns, solve_case
 from tcontact.cli import main
 from tcontact.errors import InvalidInputError
 from tcontact.normal.hertz import curvatures_from_radii
 from tcontact.subsurface import SUBSURFACE_COLUMNS, hertz_axis_stress, parse_depths, subsurface_record
 from tcontact.sweep import Case, GridSpec, run_study, study_from_mapping
-from tcontact.sweep.cases import CaseResult, input_columns, solve_case
 from tcontact.sweep.plots import METHOD_STYLE, study_figures
 from tcontact.sweep.store import StudyStore
 

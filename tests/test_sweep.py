@@ -3,6 +3,7 @@ failing cases, the local pool against this process, the ``tcontact sweep`` comma
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import signal
 import subprocess
@@ -154,9 +155,9 @@ def test_run_case_grid_matches_hertz_and_stores_the_field(e_star):
 
 def test_study_columns_are_the_result_record_keys():
     """Every key of result_record is a study column (pairs split into x and y), nothing else."""
+    from tcontact.casework.cases import solve_case
+    from tcontact.casework.columns import RESULT_ROW_COLUMNS
     from tcontact.results import RECORD_FIELDS, result_record
-    from tcontact.sweep.cases import solve_case
-    from tcontact.sweep.columns import RESULT_ROW_COLUMNS
 
     res = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))
     record = result_record(solve_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))[0][0])
@@ -446,22 +447,11 @@ def test_grouping_puts_iterative_cases_first_one_per_task():
 
 
 def _pool_children() -> list[int]:
-    """Pids of this process's spawned pool workers (Linux /proc)."""
-    pids = []
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
-            cmdline = (entry / "cmdline").read_bytes()
-        except (OSError, IndexError, ValueError):
-            continue
-        if ppid == os.getpid() and b"spawn_main" in cmdline:
-            pids.append(int(entry.name))
-    return pids
+    """Pids of this process's local pool workers (forked by the forkserver or spawned: either
+    way multiprocessing's children of this process)."""
+    return [p.pid for p in multiprocessing.active_children()]
 
 
-@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux /proc")
 def test_a_killed_pool_process_loses_no_case(tmp_path):
     """SIGKILL a local pool worker mid-study: a fresh pool reruns what it took down."""
     study = quad_study(sweep={"method": "grid", "rx": "300:540:10", "load": "100kN"}, grid={"cells": 80})

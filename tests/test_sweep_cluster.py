@@ -74,7 +74,7 @@ class LoopbackCluster:
         with Client(self.address, timeout=f"{START_TIMEOUT_S}s") as client:
             client.wait_for_workers(n, timeout=START_TIMEOUT_S)
             # Warm every worker (imports, ti.init, kernel compilation) outside the timed tests.
-            from tcontact.sweep.cases import prepare_worker
+            from tcontact.casework.cases import prepare_worker
 
             client.run(prepare_worker)
 

@@ -16,8 +16,8 @@ from matplotlib.image import imread
 from tcontact.viz.report import pressure_figure
 from tcontact.viz.style import Y_LABEL
 
+from tcontact.casework.cases import CaseResult, input_columns
 from tcontact.results import ContactResult, PatchSummary, PressureField
-from tcontact.sweep.cases import CaseResult, input_columns
 from tcontact.sweep.plots import DPI, METHOD_STYLE, study_figures, write_plots
 from tcontact.sweep.store import StudyStore
 from tcontact.sweep.study import study_from_mapping

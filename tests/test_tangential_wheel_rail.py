@@ -100,7 +100,7 @@ def test_tangential_record_keys_are_the_one_field_list():
     # The JSON row of a solve and the study schema share TANGENTIAL_FIELDS: the record must
     # give exactly those keys, and the study columns must hold them.
     from tcontact import STEEL, combined_modulus, hertz_exact
-    from tcontact.sweep.columns import COLUMN_NAMES
+    from tcontact.casework.columns import COLUMN_NAMES
     from tcontact.tangential import TangentialSettings, solve_tangential
     from tcontact.tangential.records import tangential_record
 

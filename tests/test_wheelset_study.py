@@ -12,6 +12,7 @@ from __future__ import annotations
 import pyarrow.parquet as pq
 import pytest
 
+from tcontact.casework.wheel_rail import profiles_of
 from tcontact.errors import InvalidInputError
 from tcontact.geometry.installation import Installation
 from tcontact.geometry.profiles import MM
@@ -20,7 +21,6 @@ from tcontact.materials import STEEL, combined_modulus
 from tcontact.normal.grid import GridSettings
 from tcontact.sweep import run_case, run_study, study_from_mapping
 from tcontact.sweep.plots import WHEELSET_PANELS, WHEELSET_X_LABEL, wheelset_figures
-from tcontact.sweep.wheel_rail import profiles_of
 
 CELL = "0.4mm"
 COMPARED = ("normal_force_N", "p_max_MPa", "area_mm2", "x_contact_mm", "y_contact_mm", "z_contact_mm",

@@ -96,7 +96,7 @@ def add_parser(subparsers) -> None:
 
 
 def add_tangential_arguments(p: argparse.ArgumentParser) -> None:
-    """The ``[tangential]`` options: creep forces of every patch (tcontact.sweep.tangential)."""
+    """The ``[tangential]`` options: creep forces of every patch (tcontact.casework.tangential)."""
     t = p.add_argument_group("tangential problem of every patch ([tangential] of a study file)")
     t.add_argument("--friction", help="Coulomb friction coefficient μ, e.g. 0.3 (turns the tangential problem on)")
     t.add_argument("--tangential", help="tangential method(s): exact (default), fastsim, both (swept)")

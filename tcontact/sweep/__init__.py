@@ -11,7 +11,7 @@ fields; :class:`StudyStore` keeps each finished case in the study folder with at
 writes, so a rerun of the same study computes only the missing cases. See docs/sweeps.md.
 """
 
-from .cases import Case, CaseResult, GridSpec, run_case, run_cases, solve_case
+from ..casework.cases import Case, CaseResult, GridSpec, run_case, run_cases, solve_case
 from .comparison import compare_rows, main_patch_rows
 from .execute import StudyReport, chunk_cases, run_study
 from .paper import PAPER_TABLE_1, paper_study, run_paper_study, table_1

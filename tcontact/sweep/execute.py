@@ -2,14 +2,16 @@
 
 The driver (this process) expands the study into cases, drops those already stored,
 groups the rest into chunks and hands the chunks to workers; each worker initialises
-Taichi once (:func:`tcontact.sweep.cases.prepare_worker`) and runs its chunks with
-:func:`tcontact.sweep.cases.run_cases`. Finished cases come back to the driver, which is the
+Taichi once (:func:`tcontact.casework.cases.prepare_worker`) and runs its chunks with
+:func:`tcontact.casework.cases.run_cases`. Finished cases come back to the driver, which is the
 only writer of the study folder and stores each case the moment its chunk returns.
 
 Executors:
 
-- ``"local"``: :class:`concurrent.futures.ProcessPoolExecutor` with spawned processes (one
-  per core by default); no services. Workers ignore SIGINT, the driver handles Ctrl-C.
+- ``"local"``: :class:`concurrent.futures.ProcessPoolExecutor` whose processes (one per core
+  by default) are forked from multiprocessing's forkserver (:func:`pool_context`), which has
+  imported the worker's modules (:mod:`tcontact.casework`, no plots or CLI) once; no
+  services. Workers ignore SIGINT, the driver handles Ctrl-C.
 - ``"dask"``: an existing cluster (``scheduler="tcp://HOST:PORT"``) or a local Dask cluster
   of ``workers`` processes. A killed worker's chunk is rescheduled by Dask on another one.
 - ``"inline"``: this process, one case after another (tests, debugging).
@@ -33,8 +35,9 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..casework.cases import STATUS_OK, Case, CaseResult, run_case, run_cases
+from ..casework.worker import init_local_worker
 from ..errors import InvalidInputError
-from .cases import STATUS_OK, Case, CaseResult, prepare_worker, run_case, run_cases
 from .plots import write_plots
 from .recording import check_recordable, record_study
 from .store import StudyStore
@@ -145,11 +148,14 @@ def _threads_per_worker(workers: int) -> int:
 
 @contextlib.contextmanager
 def _worker_environment(workers: int):
-    """Environment inherited by spawned workers: no thread oversubscription.
+    """Environment of the pool's workers: no thread oversubscription.
 
     Each of ``workers`` processes gets cores/workers Taichi CPU threads
     (``TI_CPU_MAX_NUM_THREADS``, read by ``ti.init``) and one BLAS thread (many BLAS threads
-    cost a flat wake-up per call on small vectors). Existing settings win.
+    cost a flat wake-up per call on small vectors). Existing settings win. A spawned worker
+    inherits them; the forkserver inherits them when it starts (its numpy reads the BLAS
+    setting then), and each worker applies its own pool's (:data:`WORKER_ENVIRONMENT`, read
+    by ``ti.init`` after) in its initializer.
     """
     wanted = {
         "TI_CPU_MAX_NUM_THREADS": str(_threads_per_worker(workers)),
@@ -189,38 +195,45 @@ def _sigint_ignored():
         signal.signal(signal.SIGINT, old)
 
 
-#: How often a pool worker checks that its parent (the sweep driver) still runs [s].
-PARENT_POLL_S = 0.5
+#: How a local pool starts its workers: "forkserver" or "spawn" (see :func:`pool_context`).
+START_METHOD = "forkserver"
+#: What the forkserver imports once, before it forks the workers: the driver's main module
+#: (as spawn would in every worker) and the worker's own import closure.
+FORKSERVER_PRELOAD = ("__main__", "tcontact.casework.worker")
 
 
-def _exit_with_parent(parent: int) -> None:
-    """Exit this worker once the driver is gone (a SIGKILLed driver cannot stop its pool).
+def pool_context() -> multiprocessing.context.BaseContext:
+    """The multiprocessing context of a local pool (:data:`START_METHOD`).
 
-    The worker is then reparented, so its parent pid changes; polling it is portable and
-    needs no platform call (PR_SET_PDEATHSIG is Linux-only).
+    Not "fork": a fork of the driver copies its threads' locks mid-use (Taichi's thread
+    pool if this process ran a case, the progress bar's thread, BLAS threads). A spawned
+    worker starts a fresh interpreter and imports what it needs; the forkserver is one such
+    fresh, single-threaded process that imports :data:`FORKSERVER_PRELOAD` once and forks a
+    worker per request, so the workers share its imports instead of repeating them. Either
+    way each worker initialises Taichi itself, after its start.
     """
-    while os.getppid() == parent:
-        time.sleep(PARENT_POLL_S)
-    os._exit(1)
+    context = multiprocessing.get_context(START_METHOD)
+    if START_METHOD == "forkserver":
+        # Read when the forkserver starts (the first pool of this process), ignored after.
+        context.set_forkserver_preload(list(FORKSERVER_PRELOAD))
+    return context
 
 
-def _init_local_worker(driver: int) -> None:
-    """Pool initializer; ``driver``: the pid of the sweep driver, passed in rather than read
-    here with os.getppid(): a worker that starts slowly (imports under load) may run this after
-    the driver was killed, when it is already reparented, and must then exit at once."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    threading.Thread(target=_exit_with_parent, args=(driver,), daemon=True).start()
-    prepare_worker()
+#: Environment variables a pool worker takes from the driver at its start (see
+#: :func:`_worker_environment`; :func:`tcontact.casework.worker.init_local_worker` applies them).
+WORKER_ENVIRONMENT = ("TI_CPU_MAX_NUM_THREADS", "OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
+                      "ENABLE_TAICHI_HEADER_PRINT")
 
 
 class _LocalPool:
     def __init__(self, processes: int):
         self.processes = self.workers = processes
+        environment = {k: os.environ[k] for k in WORKER_ENVIRONMENT if k in os.environ}
         self.pool = cf.ProcessPoolExecutor(
             max_workers=processes,
-            mp_context=multiprocessing.get_context("spawn"),
-            initializer=_init_local_worker,
-            initargs=(os.getpid(),),
+            mp_context=pool_context(),
+            initializer=init_local_worker,
+            initargs=(environment,),
         )
         self.description = f"local pool, {processes} process{'es' if processes > 1 else ''}"
 
@@ -459,7 +472,7 @@ def _run_in_store(store: StudyStore, study: Study, *, executor, processes, sched
     pending = [c for c in cases if c.case_id not in done]
     store.require_writable(len(pending))
     report = StudyReport(out_dir=Path(out_dir), total=len(cases), skipped=len(cases) - len(pending))
-    # Threads for spawned workers are set from the local worker count; an external cluster's
+    # Threads for local pool workers are set from the local worker count; an external cluster's
     # workers keep their own environment.
     n_workers = 1 if executor == "inline" else (workers or processes or (os.cpu_count() or 1))
     with _interrupts_as_keyboard(), _worker_environment(n_workers):

@@ -17,9 +17,9 @@ import os
 import warnings
 from collections.abc import Callable, Sequence
 
+from ..casework.cases import Case, GridSpec, solve_case
 from ..materials import STEEL, Material
 from ..results import result_record
-from .cases import Case, GridSpec, solve_case
 from .comparison import with_axes, with_errors
 from .execute import StudyReport, run_study
 from .study import Study, study_from_mapping
@@ -61,8 +61,8 @@ def table_1(
 ) -> list[dict]:
     """Rows of the paper's Tab. 1 for every case and method, plus the paper's printed values.
 
-    Each body pair is a quadratic-gap study case (:class:`~tcontact.sweep.cases.Case`,
-    solved by :func:`~tcontact.sweep.cases.solve_case`, the study engine's solve step).
+    Each body pair is a quadratic-gap study case (:class:`~tcontact.casework.cases.Case`,
+    solved by :func:`~tcontact.casework.cases.solve_case`, the study engine's solve step).
 
     Args:
         material: material of both bodies; load: Q [N]; cell: grid cell [m];

@@ -65,7 +65,7 @@ SUBSURFACE = (("von_mises_max_MPa", "largest von Mises stress below the patch [M
               ("von_mises_depth_mm", "depth of that maximum [mm] (↓ into the body)"))
 DIAGNOSTICS = (("iterations", "solver iterations"), ("solver_wall_s", "solver wall time [s]"))
 DPI = 110
-#: Swept columns of the ``[tangential]`` section (:meth:`tcontact.sweep.tangential.TangentialStudy.swept`).
+#: Swept columns of the ``[tangential]`` section (:meth:`tcontact.casework.tangential.TangentialStudy.swept`).
 TANGENTIAL_AXES = ("creepage_long", "creepage_lat", "spin_per_mm", "tangential_method")
 
 

@@ -5,7 +5,7 @@ Layout of a study folder ``DIR``::
     DIR/study.json              the resolved study definition (railway units)
     DIR/cases/<case_id>.json    the rows of one finished case (the commit marker)
     DIR/fields/<case_id>.npz    its pressure fields (mm, MPa; arrays [iy, ix])
-    DIR/results.parquet         all rows (columns: :mod:`tcontact.sweep.columns`) of the study's finished cases, one per case, method and patch
+    DIR/results.parquet         all rows (columns: :mod:`tcontact.casework.columns`) of the study's finished cases, one per case, method and patch
     DIR/results.csv             the same table as CSV (on request)
     DIR/plots/*.png             summaries against the swept parameter
 
@@ -29,9 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..casework.cases import CaseResult
+from ..casework.columns import COLUMN_NAMES, COLUMNS
 from ..files import atomic_write_bytes
-from .cases import CaseResult
-from .columns import COLUMN_NAMES, COLUMNS
 from .folder import (
     FolderLock,
     StudyFolderError,

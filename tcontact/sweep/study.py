@@ -35,7 +35,7 @@ TOML layout (every key optional except the swept load and either rx/ry or shift)
     strips = 61
     [subsurface]                # subsurface maxima in every row (columns *_MPa, *_depth_mm)
     depth = "0:10:0.25mm"       # optional; this is the default
-    [tangential]                # creep forces of every patch (tcontact.sweep.tangential)
+    [tangential]                # creep forces of every patch (tcontact.casework.tangential)
     friction = 0.3
     creepage_long = "0:0.01:0.001"   # swept like [sweep]; or speed = "20m/s" in a wheelset study
     [output]
@@ -54,6 +54,8 @@ import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from ..casework.cases import Case, GridSpec
+from ..casework.tangential import TangentialStudy, tangential_study
 from ..errors import InvalidInputError
 from ..geometry.installation import Installation
 from ..geometry.options import ProfileOptions, options_from_mapping
@@ -62,8 +64,6 @@ from ..materials import Material
 from ..normal.methods import available_methods
 from ..subsurface import parse_depths
 from ..units import parse_angle, parse_length, parse_ratio, parse_stress, parse_values
-from .cases import Case, GridSpec
-from .tangential import TangentialStudy, tangential_study
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -497,7 +497,7 @@ def _subsurface(data: dict) -> tuple[float, ...] | None:
 
 
 def _tangential(data: dict, values: dict) -> TangentialStudy | None:
-    """The ``[tangential]`` section (:func:`tcontact.sweep.tangential.tangential_study`), or None."""
+    """The ``[tangential]`` section (:func:`tcontact.casework.tangential.tangential_study`), or None."""
     if "tangential" not in data:
         return None
     kind = "quadratic" if "rx" in values else "wheelset" if values.get("positions") else "wheel_rail"

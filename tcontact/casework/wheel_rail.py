@@ -1,6 +1,6 @@
 """Wheel/rail cases: profiles + installation + contact search -> patches -> method.
 
-Bridges a study case (:class:`~tcontact.sweep.cases.Case`, duck-typed here so this module
+Bridges a study case (:class:`~tcontact.casework.cases.Case`, duck-typed here so this module
 sits below it) to :mod:`tcontact.geometry` (:func:`tcontact.geometry.gap.solve_wheel_rail`:
 contact search, one gap per patch, the load shared by one common vertical approach).
 Profiles are built once per worker process and reused by every case that names them.

@@ -120,7 +120,7 @@ class Case:
             wheelset case (both wheels of a wheelset, :mod:`tcontact.geometry.wheelset`;
             ``shift`` is then None and ``load`` is the vertical force on each wheel).
         tangential: the tangential problem solved on every patch
-            (:class:`tcontact.sweep.tangential.TangentialSpec`), or None for none.
+            (:class:`tcontact.casework.tangential.TangentialSpec`), or None for none.
     """
 
     method: str
@@ -200,7 +200,7 @@ class Case:
         their options, installation, shift or wheelset position), None for a quadratic gap.
 
         Cases of one placement share the cached contact search, roll and patch gaps of a
-        worker (:mod:`tcontact.sweep.wheel_rail`), whatever their load and method.
+        worker (:mod:`tcontact.casework.wheel_rail`), whatever their load and method.
         """
         if self.kind == "quadratic":
             return None

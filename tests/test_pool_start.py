@@ -1,0 +1,62 @@
+"""A local pool's start: what a worker imports, how it starts, and that it gives the same results.
+
+A study's worker runs cases only, so its entry points (:mod:`tcontact.casework.worker`, the
+pool initializer, and :func:`tcontact.casework.cases.run_cases`, the task) must not import
+the driver's side: the plots (matplotlib), the recording (rerun), the CLI, the report or the
+study package itself. Checked in a fresh interpreter, as a spawned worker or the forkserver
+starts (issue 17: each of those imports cost every worker time before its first case).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+
+from tcontact.sweep import StudyStore, execute, run_study, study_from_mapping
+
+DRIVER_SIDE = ("matplotlib", "rerun", "tcontact.sweep", "tcontact.cli", "tcontact.viz", "pyarrow", "rich")
+
+
+def modules_after(statement: str) -> set[str]:
+    """Names in sys.modules of a fresh interpreter after ``statement``."""
+    code = f"import json, sys\n{statement}\nprint(json.dumps(sorted(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    return set(json.loads(out.strip().splitlines()[-1]))
+
+
+def test_the_worker_imports_no_driver_side_module():
+    loaded = modules_after("import tcontact.casework.worker, tcontact.casework.cases")
+    assert "tcontact.casework.cases" in loaded and "taichi" in loaded  # it did import the solver
+    leaked = sorted(m for m in loaded if any(m == d or m.startswith(d + ".") for d in DRIVER_SIDE))
+    assert not leaked, leaked
+
+
+def test_the_pool_names_the_worker_module_as_its_initializer_and_preload():
+    """What the pool starts is what the test above imported (not a driver-side module)."""
+    assert execute.init_local_worker.__module__ == "tcontact.casework.worker"
+    assert execute.run_cases.__module__ == "tcontact.casework.cases"
+    assert "tcontact.casework.worker" in execute.FORKSERVER_PRELOAD
+    assert execute.pool_context().get_start_method() == execute.START_METHOD != "fork"
+
+
+def stored_pressures(folder) -> dict:
+    store = StudyStore(folder)
+    return {(cid, key): value for cid in sorted(store.done_ids())
+            for key, value in store.read_fields(cid).items() if key.endswith("_pressure_MPa")}
+
+
+def test_forked_workers_give_the_pressures_of_this_process_bit_for_bit(tmp_path):
+    """The same grid cases run in this process and on a local pool of 2 forkserver workers."""
+    study = study_from_mapping({"name": "pool vs inline",
+                                "sweep": {"rx": "300,400,500", "ry": "300", "load": "100kN", "method": "grid"},
+                                "grid": {"cells": 40}, "output": {"plots": False}})
+    inline = run_study(study, tmp_path / "inline", executor="inline", progress=False, write_outputs=False)
+    pool = run_study(study, tmp_path / "pool", executor="local", processes=2, progress=False, write_outputs=False)
+    assert inline.complete and pool.complete and not inline.failed and not pool.failed
+    assert pool.executor == "local pool, 2 processes"
+    a, b = stored_pressures(tmp_path / "inline"), stored_pressures(tmp_path / "pool")
+    assert a.keys() == b.keys() and len(a) == 3
+    assert all(np.array_equal(a[k], b[k]) for k in a)
