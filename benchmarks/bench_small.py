@@ -1,6 +1,6 @@
 """Small wheel/rail cases at 0.2 mm cells: one case taken apart, and a 210-case study.
 
-    .venv/bin/python benchmarks/bench_small.py [--reference-commit f5c8402] [--repeat 2]
+    .venv/bin/python benchmarks/bench_small.py [--reference-commit d0f44d0] [--repeat 2]
         [--loads 5:14:1] [--json out/bench_small.json]
 
 The cases are those of the Manchester benchmark A-2.2 (``tcontact.sweep.manchester``): S1002
@@ -17,16 +17,21 @@ at 0.2 mm cells; here with load steps (``--loads`` kN per wheel, default 5…14 
    again at another load (a load step: the placement's search, roll and gaps are cached);
    the cost of one kernel launch on that grid; and warm starts along the load steps (each
    patch started from the previous load's pressure), a lever measured and not taken.
-2. The study end to end (``run_study`` on the local pool of 2 processes, pool start
-   included, no output tables or plots), interleaved in ``--repeat`` rounds: this version
-   as it runs by default (cases of one placement grouped into one task, so a worker shares
-   their geometry), this version one case per task (``chunk=1``: the geometry caches only
-   hit by chance), and the reference version: the commit ``--reference-commit`` extracted
-   with ``git archive`` into a temporary folder and run by a subprocess with that folder
-   first on ``sys.path`` (its workers inherit it). The pool's own start (a 2-case Hertz study)
-   is timed in the same rounds.
-3. Agreement: max |Δp| / p_max over every patch of every case, between the grouped and the
-   one-per-task runs (the caches must not change a bit) and against the reference.
+2. The study end to end, interleaved in ``--repeat`` rounds, each path in a fresh process
+   (``python -c``: interpreter start, imports, ``run_study`` with the pool's start, no output
+   tables or plots): this version on the local pool of 2 (workers forked from the
+   forkserver), the same with spawned workers (``START_METHOD = "spawn"``, how the pool
+   started before), the same in the driver's process (``executor="inline"``: what the pool's
+   start buys), and the reference version: the commit ``--reference-commit`` extracted with
+   ``git archive`` into a temporary folder and run with that folder first on ``sys.path``
+   (its workers inherit it). The pool's start alone (a 2-case Hertz study, microseconds of
+   solving) is timed the same ways in the same rounds. Times: ``run_study``'s wall time,
+   the whole process's wall time (interpreter start and imports included), and the CPU time
+   of the whole process tree (driver, forkserver, workers: this benchmark makes itself the
+   tree's subreaper, Linux ``PR_SET_CHILD_SUBREAPER``, so the forkserver, orphaned when the
+   driver exits, is reaped here and counted).
+3. Agreement: max |Δp| / p_max over every patch of every case between this version's paths
+   (pool, spawned, inline: bit for bit expected) and against the reference.
 
 The machine may be shared: the load average is printed, ratios are taken within a round,
 and the fastest round of each path is reported.
@@ -35,8 +40,10 @@ and the fastest round of each path is reported.
 from __future__ import annotations
 
 import argparse
+import ctypes
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -54,19 +61,24 @@ import json, sys, time
 from tcontact import files
 from tcontact.sweep import run_study, study_from_mapping
 files.DURABLE = False
-mapping, out, processes, chunk = json.loads(sys.argv[1])
+mapping, out, executor, start_method = json.loads(sys.argv[1])
+if start_method is not None:
+    from tcontact.sweep import execute
+    execute.START_METHOD = start_method
 study = study_from_mapping(mapping)
 t = time.perf_counter()
-report = run_study(study, out, executor="local", processes=processes, chunk=chunk, progress=False,
+report = run_study(study, out, executor=executor, processes=None if executor == "inline" else 2, progress=False,
                    write_outputs=False)
 wall = time.perf_counter() - t
 assert report.complete, report
-import resource, tcontact
-# CPU of this process and of its reaped pool workers: steadier than wall time on a shared machine.
-cpu = sum(getattr(resource.getrusage(who), f) for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
-          for f in ("ru_utime", "ru_stime"))
-print(json.dumps({"wall_s": wall, "cpu_s": cpu, "tcontact": tcontact.__file__, "failed": len(report.failed)}))
+import tcontact
+print(json.dumps({"wall_s": wall, "tcontact": tcontact.__file__, "failed": len(report.failed),
+                  "executor": report.executor}))
 """
+
+#: The ways a study is run in part 2: (label, executor, START_METHOD or None, reference tree?).
+PATHS = (("forkserver", "local", None, False), ("spawn", "local", "spawn", False),
+         ("inline", "inline", None, False), ("reference", "local", None, True))
 
 
 def study_mapping(loads_kn: list[float]) -> dict:
@@ -81,23 +93,59 @@ def study_mapping(loads_kn: list[float]) -> dict:
     }
 
 
-def run_study_process(mapping: dict, out: str, *, processes: int = 2, chunk: int | None = None,
-                      source: str | None = None) -> tuple[float, float, int]:
-    """(wall time [s], CPU time of the process and its workers [s], failed cases) of the study
-    in a fresh process (``source`` first on sys.path, if given)."""
+def become_subreaper() -> bool:
+    """Make this process the subreaper of its descendants (Linux): orphans (the forkserver
+    once the study's driver exits, and its workers) are reparented here, so their CPU time
+    reaches this process's RUSAGE_CHILDREN when they are reaped."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(36, 1, 0, 0, 0) == 0  # PR_SET_CHILD_SUBREAPER
+    except (OSError, AttributeError):
+        return False
+
+
+def reap_orphans(timeout: float = 30.0) -> None:
+    """Wait for every child of this process (the orphaned forkserver exits when the driver's
+    pipe to it closes)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            pid, _ = os.waitpid(-1, os.WNOHANG)
+        except ChildProcessError:
+            return
+        if pid == 0:
+            time.sleep(0.01)
+
+
+def children_cpu() -> float:
+    """User + system CPU time [s] of this process's reaped descendants."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def run_study_process(mapping: dict, out: str, *, executor: str = "local", start_method: str | None = None,
+                      source: str | None = None) -> dict:
+    """One study in a fresh process (``source`` first on sys.path, if given): ``run_s``
+    (run_study's wall time [s]), ``process_s`` (the process's wall time), ``cpu_s`` (CPU time
+    of the process tree), ``failed`` (cases with a status other than ok), ``executor``."""
     env = dict(os.environ)
     if source is not None:
         env["PYTHONPATH"] = source + os.pathsep + env.get("PYTHONPATH", "")
     # Run from the study's folder: ``python -c`` puts the working directory first on sys.path,
     # which must not be this checkout when the reference is meant.
     Path(out).mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run([sys.executable, "-c", STUDY_SCRIPT, json.dumps([mapping, out, processes, chunk])],
+    reap_orphans()
+    cpu, wall = children_cpu(), time.perf_counter()
+    proc = subprocess.run([sys.executable, "-c", STUDY_SCRIPT, json.dumps([mapping, out, executor, start_method])],
                           capture_output=True, text=True, env=env, check=True, cwd=out)
+    wall = time.perf_counter() - wall
+    reap_orphans()
     result = json.loads(proc.stdout.strip().splitlines()[-1])
     expected = Path(source or REPO) / "tcontact"
     if Path(result["tcontact"]).resolve().parent != expected.resolve():
         raise RuntimeError(f"the study ran {result['tcontact']}, not {expected}")
-    return result["wall_s"], result["cpu_s"], result["failed"]
+    return {"run_s": result["wall_s"], "process_s": wall, "cpu_s": children_cpu() - cpu,
+            "failed": result["failed"], "executor": result["executor"]}
 
 
 def reference_tree(commit: str, folder: Path) -> str:
@@ -253,66 +301,57 @@ def launch_costs(ny: int, nx: int, calls: int = 300) -> dict:
 def study_rounds(args, loads: list[float], results: dict) -> None:
     """Part 2 and 3 of the module doc: the study in ``args.repeat`` rounds, into ``results``."""
     mapping = study_mapping(loads)
-    n_cases = 21 * len(loads)
     hertz = {"name": "pool start", "sweep": {"rx": "300,310", "ry": "300", "load": "100kN", "method": "hertz"},
              "output": {"plots": False}}
+    results["subreaper"] = become_subreaper()
     rounds = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         source = reference_tree(args.reference_commit, tmp / "reference") if args.reference_commit else None
+        paths = [p for p in PATHS if source or not p[3]]
         for r in range(args.repeat):
-            t = {"load_average": os.getloadavg()[0]}
-            t["pool_start_s"], t["pool_start_cpu_s"], _ = run_study_process(hertz, str(tmp / f"hertz{r}"))
-            t["grouped_s"], t["grouped_cpu_s"], results["failed_cases"] = run_study_process(
-                mapping, str(tmp / f"grouped{r}"))
-            t["one_per_task_s"], t["one_per_task_cpu_s"], _ = run_study_process(
-                mapping, str(tmp / f"single{r}"), chunk=1)
-            if source:
-                t["reference_s"], t["reference_cpu_s"], results["reference_failed_cases"] = run_study_process(
-                    mapping, str(tmp / f"reference{r}"), source=source)
+            t: dict = {"load_average": os.getloadavg()[0]}
+            for study, what in ((hertz, "start"), (mapping, "study")):
+                for label, executor, start_method, reference in paths:
+                    t[f"{what}_{label}"] = run_study_process(study, str(tmp / f"{what}_{label}{r}"), executor=executor,
+                                                             start_method=start_method,
+                                                             source=source if reference else None)
             rounds.append(t)
-            print(f"round {r + 1}: " + ", ".join(f"{k} {v:.2f}" for k, v in t.items()), flush=True)
-        results["identical_grouped_vs_one_per_task"] = pressure_difference(str(tmp / "grouped0"), str(tmp / "single0"))
-        if source:
-            results["reference_vs_this"] = pressure_difference(str(tmp / "reference0"), str(tmp / "grouped0"))
+            print(f"round {r + 1} (load {t['load_average']:.1f}): " + "; ".join(
+                f"{k} {v['run_s']:.2f}/{v['process_s']:.2f} s wall, {v['cpu_s']:.1f} s CPU"
+                for k, v in t.items() if k != "load_average"), flush=True)
+        for label, *_ in paths[1:]:
+            results[f"pressures_forkserver_vs_{label}"] = pressure_difference(
+                str(tmp / f"study_{label}0"), str(tmp / "study_forkserver0"))
     results["rounds"] = rounds
-    for key in rounds[0]:
-        results[key] = min(t[key] for t in rounds)
-    print(f"{n_cases} cases ({results['failed_cases']} of them not solved: status not ok; reference: "
-          f"{results.get('reference_failed_cases', '–')}) on the local pool (2 processes), fastest round: "
-          f"grouped {results['grouped_s']:.2f} s, "
-          f"one per task {results['one_per_task_s']:.2f} s, pool start {results['pool_start_s']:.2f} s")
-    print(f"  CPU (process and workers): grouped {results['grouped_cpu_s']:.1f} s, one per task "
-          f"{results['one_per_task_cpu_s']:.1f} s, pool start {results['pool_start_cpu_s']:.1f} s")
-    ratio = statistics.median(t["one_per_task_s"] / t["grouped_s"] for t in rounds)
-    cpu_ratio = statistics.median(t["one_per_task_cpu_s"] / t["grouped_cpu_s"] for t in rounds)
-    print(f"  one per task / grouped: {ratio:.2f} wall, {cpu_ratio:.2f} CPU (median over rounds)")
-    diff, n = results["identical_grouped_vs_one_per_task"]
-    print(f"  max |Δp|/p_max grouped vs one per task: {diff:.2e} over {n} patches")
-    if source:
-        ratio = statistics.median(t["reference_s"] / t["grouped_s"] for t in rounds)
-        cpu_ratio = statistics.median(t["reference_cpu_s"] / t["grouped_cpu_s"] for t in rounds)
-        results["speedup_vs_reference"], results["cpu_speedup_vs_reference"] = ratio, cpu_ratio
-        diff, n = results["reference_vs_this"]
-        print(f"  reference {args.reference_commit}: {results['reference_s']:.2f} s wall, "
-              f"{results['reference_cpu_s']:.1f} s CPU: {ratio:.2f}x the wall time, {cpu_ratio:.2f}x the CPU "
-              f"(median over rounds); max |Δp|/p_max against it: {diff:.2e} over {n} patches")
+    summarise(rounds, paths, results, args.reference_commit)
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--reference-commit", default="f5c8402", help="the version to compare with ('' for none)")
-    ap.add_argument("--repeat", type=int, default=2, help="rounds of study runs (0: the one case only)")
-    ap.add_argument("--loads", default="5:14:1", help="load steps [kN per wheel], START:STOP:STEP or a comma list")
-    ap.add_argument("--json", default="out/bench_small.json")
-    args = ap.parse_args()
-    if ":" in args.loads:
-        a, b, s = (float(v) for v in args.loads.split(":"))
-        loads = [a + k * s for k in range(int(round((b - a) / s)) + 1)]
-    else:
-        loads = [float(v) for v in args.loads.split(",")]
-    results: dict = {"cpus": os.cpu_count(), "load_average_start": os.getloadavg()[0], "loads_kN": loads}
+def summarise(rounds: list[dict], paths, results: dict, reference: str | None) -> None:
+    """Fastest round of each path and time, median ratios within a round, into ``results``."""
+    n_cases = results["cases"] = 21 * len(results["loads_kN"])
+    print(f"{n_cases} cases ({rounds[0]['study_forkserver']['failed']} with a status other than ok), "
+          f"fastest of {len(rounds)} rounds; run_study / whole process wall, CPU of the process tree:")
+    for what, title in (("study", f"{n_cases}-case study"), ("start", "pool start alone (2 Hertz cases)")):
+        for label, *_ in paths:
+            key = f"{what}_{label}"
+            best = {m: min(t[key][m] for t in rounds) for m in ("run_s", "process_s", "cpu_s")}
+            results[key] = best
+            line = f"  {title:>34}, {label:>10}: {best['run_s']:6.2f} / {best['process_s']:6.2f} s, {best['cpu_s']:5.1f} s CPU"
+            if label != "forkserver":
+                ratios = {m: statistics.median(t[key][m] / t[f"{what}_forkserver"][m] for t in rounds)
+                          for m in ("process_s", "cpu_s")}
+                results[f"{key}_ratio"] = ratios
+                line += f"  ({ratios['process_s']:.2f}x the process wall, {ratios['cpu_s']:.2f}x the CPU of forkserver)"
+            print(line)
+    for label, *_ in paths[1:]:
+        diff, n = results[f"pressures_forkserver_vs_{label}"]
+        print(f"  max |Δp|/p_max, {label} against forkserver: {diff:.2e} over {n} patches"
+              + (f" (reference {reference})" if label == "reference" else ""))
 
+
+def one_case_part(loads: list[float], results: dict) -> None:
+    """Part 1 of the module doc, printed and into ``results``."""
     part = one_case((10.0, loads[0]))
     results["one_case"] = part
     print("one case (y = 3 mm, 10 kN, 0.2 mm cells; patches side/nx/ny/iterations "
@@ -334,6 +373,24 @@ def main() -> int:
           f"{warm['warm_iterations']['warm']} warm, solve time {warm['warm_solve_s']['cold']:.3f} → "
           f"{warm['warm_solve_s']['warm']:.3f} s, max |Δp|/p_max {warm['warm_max_dp']:.1e}")
 
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--reference-commit", default="d0f44d0", help="the version to compare with ('' for none)")
+    ap.add_argument("--repeat", type=int, default=2, help="rounds of study runs (0: the one case only)")
+    ap.add_argument("--loads", default="5:14:1", help="load steps [kN per wheel], START:STOP:STEP or a comma list")
+    ap.add_argument("--study-only", action="store_true", help="parts 2 and 3 only (not the one case taken apart)")
+    ap.add_argument("--json", default="out/bench_small.json")
+    args = ap.parse_args()
+    if ":" in args.loads:
+        a, b, s = (float(v) for v in args.loads.split(":"))
+        loads = [a + k * s for k in range(int(round((b - a) / s)) + 1)]
+    else:
+        loads = [float(v) for v in args.loads.split(",")]
+    results: dict = {"cpus": os.cpu_count(), "load_average_start": os.getloadavg()[0], "loads_kN": loads}
+
+    if not args.study_only:
+        one_case_part(loads, results)
     if args.repeat > 0:
         study_rounds(args, loads, results)
     results["load_average_end"] = os.getloadavg()[0]
