@@ -252,9 +252,11 @@ class WheelLocus(PlacedProfile):
         u = self.parameter(y_track)
         h = 1e-7
         p = self.profile
-        _, y0, z0 = self.pose.locus(np.clip(u - h, p.y_min, p.y_max))
-        _, y1, z1 = self.pose.locus(np.clip(u + h, p.y_min, p.y_max))
-        _, _, z = self.pose.locus(u)
+        # One locus evaluation of the three parameters (u − h, u + h, u): the search's
+        # refinement calls this at single points, where numpy's per-call cost dominates.
+        _, ys, zs = self.pose.locus(np.stack(np.broadcast_arrays(np.clip(u - h, p.y_min, p.y_max),
+                                                                 np.clip(u + h, p.y_min, p.y_max), u)))
+        (y0, y1), (z0, z1, z) = ys[:2], zs
         # Linear interpolation of u is exact to O(step²) in y; z and its slope follow from u.
         return z + self.z_offset, (z1 - z0) / (y1 - y0), u
 
