@@ -18,6 +18,9 @@ import numpy as np
 from tcontact.sweep import StudyStore, execute, run_study, study_from_mapping
 
 DRIVER_SIDE = ("matplotlib", "rerun", "tcontact.sweep", "tcontact.cli", "tcontact.viz", "pyarrow", "rich")
+#: Not the driver's, but heavy and not needed: scipy.signal (with scipy.stats) cost 0.36 s of
+#: CPU for find_peaks alone (tcontact.geometry.minima replaces it).
+HEAVY = ("scipy.signal", "scipy.stats")
 
 
 def modules_after(statement: str) -> set[str]:
@@ -30,7 +33,7 @@ def modules_after(statement: str) -> set[str]:
 def test_the_worker_imports_no_driver_side_module():
     loaded = modules_after("import tcontact.casework.worker, tcontact.casework.cases")
     assert "tcontact.casework.cases" in loaded and "taichi" in loaded  # it did import the solver
-    leaked = sorted(m for m in loaded if any(m == d or m.startswith(d + ".") for d in DRIVER_SIDE))
+    leaked = sorted(m for m in loaded if any(m == d or m.startswith(d + ".") for d in DRIVER_SIDE + HEAVY))
     assert not leaked, leaked
 
 

@@ -20,10 +20,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import minimize_scalar
-from scipy.signal import find_peaks
 
 from ..errors import InvalidInputError, NoContactError
 from .installation import Installation, PlacedProfile, installed_rail, installed_wheel, overlap
+from .minima import prominent_minima
 from .profiles import MM, Profile
 
 
@@ -244,7 +244,7 @@ def clear_caches() -> None:
 
 def _gap_minima(y: np.ndarray, g: np.ndarray, prominence: float, installation: Installation) -> np.ndarray:
     """Indices of the sampled gap's local minima, increasing; NoContactError if it has none inside."""
-    peaks, _ = find_peaks(-g, prominence=prominence)
+    peaks = prominent_minima(g, prominence)
     k_min = int(np.argmin(g))
     if k_min in (0, y.size - 1) or (peaks.size == 0):
         side = "gauge" if k_min == 0 else "field"
