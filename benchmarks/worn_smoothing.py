@@ -5,12 +5,13 @@
 
 The worn S1002 / 60E1 pair of tests/worn_profiles.py (points every 0.1 mm), with Gaussian
 noise of --noise µm (seeds 1, 3, 5, … for the wheel, 2, 4, 6, … for the rail), each body's
-gap smoothed over its own length (mm; "clean" = the noise-free points unsmoothed) keeping
-the detected curvature jumps (the default; ":plain" = plain smoothing, the former default),
-against the noise-free points unsmoothed. Per configuration: the range over seeds and
-shifts of the grid's p_max and area error [%] (80 kN, steel), and the worst |p_max error|
-per shift. ~1 s per seed and shift. Default configurations: 1:1 (the CLI default), 1:1:plain,
-and each body alone at 1 mm.
+gap smoothed over its own length (mm; "auto" = the adaptive length, the CLI's default for
+measured files; "clean" = the noise-free points unsmoothed) keeping the detected curvature
+jumps (":plain" = plain smoothing), against the noise-free points unsmoothed. Per
+configuration: the range over seeds and shifts of the grid's p_max and area error [%]
+(80 kN, steel), and the worst |p_max error| per shift. ~0.3 s per seed and shift. Default
+configurations: auto:auto (the CLI default), 1:1 (the previous default), 1:1:plain, and each
+body alone with the adaptive length.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from tcontact.geometry.profiles import PointProfile  # noqa: E402
 from tcontact.materials import STEEL, combined_modulus  # noqa: E402
 
 MM = 1e-3
-DEFAULT_CONFIGS = ("1:1", "1:1:plain", "1:clean", "clean:1", "1:clean:plain", "clean:1:plain")
+DEFAULT_CONFIGS = ("auto:auto", "1:1", "1:1:plain", "auto:clean", "clean:auto")
 
 
 def grid_summary(wheel, rail, shift_mm: float):
@@ -43,14 +44,15 @@ def grid_summary(wheel, rail, shift_mm: float):
 def profile(body: str, length: str, noise: float, seed: int, keep_joints: bool = True) -> PointProfile:
     if length == "clean":
         return PointProfile(*worn_points(body), body=body, warn=False)
-    return PointProfile(*worn_points(body, noise, seed=seed), body=body, smoothing=float(length) * MM, warn=False,
-                        keep_joints=keep_joints)
+    adaptive = length == "auto"  # the CLI default: adaptive length, nominal 1 mm
+    return PointProfile(*worn_points(body, noise, seed=seed), body=body, smoothing=1 * MM if adaptive else
+                        float(length) * MM, warn=False, keep_joints=keep_joints, adaptive_smoothing=adaptive)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("configs", nargs="*", default=list(DEFAULT_CONFIGS),
-                    help="WHEEL_MM:RAIL_MM[:plain] smoothing lengths")
+                    help="WHEEL_MM:RAIL_MM[:plain] smoothing lengths (mm, 'auto' or 'clean')")
     ap.add_argument("--noise", type=float, default=3.0, help="point noise [µm] (default 3)")
     ap.add_argument("--seeds", type=int, default=6, help="noise seeds (default 6)")
     ap.add_argument("--shifts", default="-4:4:1", help="A:B:S wheelset shifts [mm] (default -4:4:1)")

@@ -61,7 +61,10 @@ def test_profiles_command_on_a_measured_pair(worn, tmp_path, capsys):
                      "--shift=-3:3:1", "--png", str(png), "--rrd", str(rrd)])
     assert code == 0
     out = capsys.readouterr().out
-    assert "worn.whl: 1296 points, noise 3 µm, smoothing 1 mm" in out
+    # The default smoothing of a noisy file is adaptive, within its 0.5–3 mm bounds.
+    head = out.split("worn.whl: 1296 points, noise 3 µm, smoothing adaptive ")[1]
+    lo, hi = (float(v) for v in head.split(" mm")[0].split("–"))
+    assert 0.5 <= lo < hi <= 3.0
     # The rail's R300/R80 joint at 10.5 mm is reported as kept out of the smoothing.
     assert "curvature jumps kept at y = " in out and "10." in out.split("curvature jumps kept at y = ")[-1][:40]
     assert "equivalent conicity at 3 mm:" in out and "Δr(y) [mm]" in out

@@ -1,7 +1,8 @@
 """Profile-file options of every subcommand that takes --wheel/--rail.
 
-For each body (wheel, rail): ``--wheel-smoothing MM`` (gap smoothing length; default 1 mm
-for files whose points scatter by more than 0.1 µm, else none; 0: none), ``--wheel-curvature-length MM`` (curvature fit length; default
+For each body (wheel, rail): ``--wheel-smoothing MM`` (a fixed gap smoothing length; default
+for files whose points scatter by more than 0.1 µm an adaptive length, 0.5–3 mm along the
+profile, else none; 0: none), ``--wheel-curvature-length MM`` (curvature fit length; default
 automatic from the point noise), ``--wheel-crop A:B`` (lateral range to keep, mm),
 ``--wheel-z-up``, ``--wheel-mirror``, ``--wheel-unit U`` (CSV files), and for the rail
 ``--rail-file-inclination 1/40`` (a rail file stored inclined; 0: not inclined). Built-in
@@ -15,11 +16,13 @@ import argparse
 from ..errors import InvalidInputError
 from ..geometry.options import OPTION_NAMES, ProfileOptions, options_from_mapping
 from ..geometry.profiles import BODIES
-from ..geometry.readers import DEFAULT_SMOOTHING, LENGTH_UNITS, NOISE_FOR_SMOOTHING
+from ..geometry.readers import LENGTH_UNITS, NOISE_FOR_SMOOTHING
+from ..geometry.smoothing import ADAPTIVE_RANGE
 
 _HELP = {
-    "smoothing": (f"gap smoothing length of a {{body}} file in mm (default: {DEFAULT_SMOOTHING * 1e3:g} where "
-                  f"the points scatter by more than {NOISE_FOR_SMOOTHING * 1e6:g} µm, else none; 0: none)"),
+    "smoothing": ("fixed gap smoothing length of a {body} file in mm (default: where the points scatter by more "
+                  f"than {NOISE_FOR_SMOOTHING * 1e6:g} µm an adaptive length, {ADAPTIVE_RANGE[0] * 1e3:g}–"
+                  f"{ADAPTIVE_RANGE[1] * 1e3:g} mm along the profile, else none; 0: none)"),
     "curvature_length": "curvature fit length of a {body} file in mm (default: automatic, 2..20 mm from the noise)",
     "crop": "keep the {body} file's points with A <= y <= B (mm), e.g. -60:60",
     "unit": f"length unit of a {{body}} CSV file without a unit header ({', '.join(LENGTH_UNITS)})",

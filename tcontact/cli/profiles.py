@@ -15,6 +15,7 @@ import math
 import sys
 
 from ..errors import InvalidInputError
+from ..geometry.pair import smoothing_label
 from ..units import parse_length, parse_values
 from .common import format_table, print_json
 from .geometry import add_wheel_rail_arguments, installation_from
@@ -61,7 +62,7 @@ def _summary_line(s) -> str:
     more = f" and {len(s.untrusted) - 8} more" if len(s.untrusted) > 8 else ""
     joints = f", curvature jumps kept at y = {', '.join(f'{v / 1e-3:.1f}' for v in s.joints)} mm" if s.joints else ""
     return (
-        f"{s.body} {s.name}: {s.points} points, noise {s.noise * 1e6:.2g} µm, smoothing {s.smoothing / 1e-3:g} mm "
+        f"{s.body} {s.name}: {s.points} points, noise {s.noise * 1e6:.2g} µm, smoothing {smoothing_label(s)} "
         f"(smoothed − raw: max {s.smoothing_max * 1e6:.3g} µm, rms {s.smoothing_rms * 1e6:.3g} µm{joints}), curvature fit "
         f"{s.curvature_length / 1e-3:.3g} mm; curvature not trusted for y in {ranges or 'none'}{more} mm"
     )

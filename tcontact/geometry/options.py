@@ -4,8 +4,9 @@
 ``[wheel_profile]`` / ``[rail_profile]`` tables set, in SI. It turns a profile spec (a
 built-in name or a file path) into a :class:`~tcontact.geometry.profiles.Profile`.
 
-Defaults for files: gap smoothing "auto" (:data:`~tcontact.geometry.readers.DEFAULT_SMOOTHING`
-= 1 mm where the points scatter by more than 0.1 µm, else none: removes µm measurement
+Defaults for files: gap smoothing "auto" (where the points scatter by more than 0.1 µm an
+adaptive length, 0.5–3 mm along the profile from the noise and how fast the shape changes,
+:func:`~tcontact.geometry.smoothing.adaptive_lengths`; else none: removes µm measurement
 noise from the gap and its spurious contact points, keeps arc joints' curvature jumps,
 leaves tabulated exact shapes exact),
 automatic curvature fit length, no crop, the format's own

@@ -36,7 +36,9 @@ class ProfileSummary:
         name, body: the profile's.
         points: number of points (0 for an exact profile).
         noise: estimated point scatter σ̂ [m].
-        smoothing: gap smoothing length [m].
+        smoothing: gap smoothing length [m] (nominal where adaptive).
+        smoothing_range: (shortest, longest) smoothing length along the profile [m].
+        adaptive: whether the smoothing length varies along the profile.
         smoothing_max, smoothing_rms: largest / rms |smoothed − raw| point distance [m].
         curvature_length: median curvature fit length [m].
         untrusted: (y_lo, y_hi) [m] ranges of untrusted curvature.
@@ -53,6 +55,16 @@ class ProfileSummary:
     curvature_length: float | None = None
     untrusted: tuple = ()
     joints: tuple = ()
+    smoothing_range: tuple = (0.0, 0.0)
+    adaptive: bool = False
+
+
+def smoothing_label(summary: ProfileSummary) -> str:
+    """The smoothing in words and mm: "none", "1 mm" or "adaptive 0.76–1.76 mm"."""
+    if not summary.smoothing:
+        return "none"
+    lo, hi = (v / 1e-3 for v in summary.smoothing_range)
+    return f"adaptive {lo:.2f}–{hi:.2f} mm" if summary.adaptive else f"{summary.smoothing / 1e-3:g} mm"
 
 
 def summarise_profile(profile: Profile) -> ProfileSummary:
@@ -63,7 +75,8 @@ def summarise_profile(profile: Profile) -> ProfileSummary:
     return ProfileSummary(
         profile.name, profile.body, int(profile.y_points.size), profile.noise, profile.smoothing,
         float(d.max()), float(np.sqrt(np.mean(d * d))), float(np.median(profile.windows)), profile.untrusted,
-        profile.joints,
+        profile.joints, (float(profile.smoothing_lengths.min()), float(profile.smoothing_lengths.max())),
+        profile.adaptive_smoothing,
     )
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..files import save_figure_atomic
-from .pair import PairReport
+from .pair import PairReport, smoothing_label
 
 MM = 1e-3
 
@@ -92,7 +92,7 @@ def _smoothing(ax, profile, summary) -> None:
     ax.plot(profile.y_points / MM, d * 1e6, lw=0.6)
     ax.set_xlabel(f"{summary.body} y [mm]")
     ax.set_ylabel("|smoothed − raw| [µm]")
-    ax.set_title(f"{summary.name}: smoothing {summary.smoothing / MM:g} mm, noise {summary.noise * 1e6:.2g} µm")
+    ax.set_title(f"{summary.name}: smoothing {smoothing_label(summary)}, noise {summary.noise * 1e6:.2g} µm")
 
 
 def pair_figure(report: PairReport, wheel, rail):

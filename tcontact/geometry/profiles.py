@@ -465,7 +465,10 @@ class PointProfile(Profile):
     the points smoothed along their arc length over about L, keeping the curvature jumps the
     points show (arc joints; :mod:`tcontact.geometry.smoothing`; ``keep_joints=False``: plain
     smoothing), which removes measurement noise that would otherwise be roughness in the gap
-    and create spurious contact points. Smoothing rounds real features shorter than L.
+    and create spurious contact points. Smoothing rounds real features shorter than L. With
+    ``adaptive_smoothing`` the length varies along the profile between 0.5 and 3 mm, from
+    the point noise and how fast the shape changes (:func:`~tcontact.geometry.smoothing.
+    adaptive_lengths`; the default for measured files), and L is only nominal.
 
     Curvature (:meth:`curvature`, :meth:`radius`): not the spline's second derivative (it
     amplifies the points' last digits) but a local cubic least-squares fit to the raw points
@@ -478,6 +481,8 @@ class PointProfile(Profile):
         y_points, z_points: the validated raw points [m], shape (n,), y increasing.
         smoothing: gap smoothing length L [m].
         keep_joints: with L > 0, keep the detected curvature jumps out of the smoothing.
+        adaptive_smoothing: with L > 0, let the smoothing length vary along the profile.
+        smoothing_lengths: the smoothing length at each point [m], shape (n,) (zeros for L = 0).
         joints: lateral positions y [m] of the curvature jumps kept (empty without smoothing).
         curvature_length: curvature fit length [m], None for automatic.
         noise: estimated point scatter σ̂ [m].
@@ -492,6 +497,7 @@ class PointProfile(Profile):
     warn: bool = True
     curvature_length: float | None = None
     keep_joints: bool = True
+    adaptive_smoothing: bool = False
     exact: bool = False
     y_min: float = field(init=False)
     y_max: float = field(init=False)
@@ -499,6 +505,7 @@ class PointProfile(Profile):
     joints: tuple = field(init=False)
     untrusted: tuple = field(init=False)
     y_smoothed: np.ndarray = field(init=False, repr=False)
+    smoothing_lengths: np.ndarray = field(init=False, repr=False)
     z_smoothed: np.ndarray = field(init=False, repr=False)
     windows: np.ndarray = field(init=False, repr=False)
     _spline: object = field(init=False, repr=False)
@@ -535,7 +542,11 @@ class PointProfile(Profile):
         keep = self.smoothing > 0.0 and self.keep_joints
         joints, jumps = curvature_jumps(y, z, noise) if keep else (np.zeros(0), np.zeros((0, 2)))
         set_(self, "joints", tuple(float(v) for v in np.interp(joints, cv.arc_length(y, z), y)))
-        ys, zs = (y, z) if self.smoothing == 0.0 else parametric_smoothing(y, z, self.smoothing, joints, jumps)
+        if self.smoothing == 0.0:
+            ys, zs, lengths = y, z, np.zeros(y.size)
+        else:
+            ys, zs, lengths = parametric_smoothing(y, z, self.smoothing, joints, jumps,
+                                                   noise if self.adaptive_smoothing else None)
         if self.smoothing > 0.0 and not np.all(np.diff(ys) > 0):
             k = int(np.flatnonzero(np.diff(ys) <= 0)[0])
             raise InvalidInputError(
@@ -545,6 +556,7 @@ class PointProfile(Profile):
             )
         set_(self, "y_smoothed", ys)
         set_(self, "z_smoothed", zs)
+        set_(self, "smoothing_lengths", lengths)
         set_(self, "_spline", make_interp_spline(ys / MM, zs / MM, k=3))
         set_(self, "noise", noise)
         windows = cv.curvature_windows(y, z, noise, self.curvature_length)

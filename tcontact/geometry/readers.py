@@ -225,8 +225,10 @@ def make_profile(
     Args:
         y, z: points [m], shape (n,).
         body: "wheel" or "rail".
-        smoothing: gap smoothing length [m], or "auto": :data:`DEFAULT_SMOOTHING` where the
-            estimated point noise exceeds :data:`NOISE_FOR_SMOOTHING`, else 0;
+        smoothing: gap smoothing length [m], or "auto": where the estimated point noise
+            exceeds :data:`NOISE_FOR_SMOOTHING`, the adaptive smoothing (0.5 … 3 mm along
+            the profile, :func:`tcontact.geometry.smoothing.adaptive_lengths`; nominal
+            :data:`DEFAULT_SMOOTHING`), else none;
             curvature_length: curvature fit length [m] or None (automatic); see
             :class:`PointProfile`.
         y_range: keep only points with y_range[0] <= y <= y_range[1] [m] (after
@@ -269,10 +271,11 @@ def make_profile(
         y, z = validate_points(y[keep], z[keep], f"{name} cropped to {y_range[0] / MM:g}:{y_range[1] / MM:g} mm")
     if check:
         check_convention(y, z, body, name, unit_how)
-    if smoothing == "auto":
+    adaptive = smoothing == "auto"
+    if adaptive:
         smoothing = DEFAULT_SMOOTHING if point_noise(y, z) > NOISE_FOR_SMOOTHING else 0.0
     return PointProfile(y, z, name=name, body=body, smoothing=smoothing, curvature_length=curvature_length,
-                        warn=warn)
+                        warn=warn, adaptive_smoothing=adaptive)
 
 
 # ---------------------------------------------------------------------------- CSV
@@ -281,14 +284,15 @@ _UNIT_IN_HEADER = re.compile(r"^\s*y[_\[\(\s]*(mm|cm|m|um|µm|inch|in)?[\]\)]?\s
 #: Length units of CSV values [m per unit].
 LENGTH_UNITS = {"m": 1.0, "cm": 0.01, "mm": MM, "um": 1e-6, "µm": 1e-6, "inch": 0.0254, "in": 0.0254}
 _UNITS = LENGTH_UNITS
-#: Gap smoothing length [m] that ``smoothing="auto"`` (the CLI's and studies' default for
-#: profile files) applies to points that scatter by more than :data:`NOISE_FOR_SMOOTHING`;
-#: cleaner points (a tabulated exact shape) are not smoothed. The smoothing keeps detected
-#: arc-joint curvature jumps (tcontact.geometry.smoothing). With 3 µm noise on 0.1 mm points
-#: of a worn S1002/60E1 pair the grid's p_max came within −3.35 … +1.72 % and the area within
-#: −3.05 … +2.77 % of the noise-free shapes over 6 seeds at −4 … +4 mm (benchmarks/
-#: worn_smoothing.py; the rest is the rail's wear-hollow edge, docs/geometry.md);
-#: built-in profiles are never smoothed.
+#: Nominal gap smoothing length [m] of ``smoothing="auto"`` (the CLI's and studies' default
+#: for profile files): points that scatter by more than :data:`NOISE_FOR_SMOOTHING` get the
+#: adaptive length (0.5–3 mm along the profile, tcontact.geometry.smoothing; this value is
+#: only the weights' reference there), cleaner points (a tabulated exact shape) none. The
+#: smoothing keeps detected arc-joint curvature jumps. With 3 µm noise on 0.1 mm points of a
+#: worn S1002/60E1 pair the grid's p_max came within −1.60 … +4.44 % (11 of 12 seeds within
+#: 3 %) and the area within −3.08 … +2.07 % of the noise-free shapes over 12 seeds at
+#: −4 … +4 mm (benchmarks/worn_smoothing.py, docs/geometry.md); built-in profiles are never
+#: smoothed.
 DEFAULT_SMOOTHING = 1.0 * MM
 NOISE_FOR_SMOOTHING = 0.1e-6
 

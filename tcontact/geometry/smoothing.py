@@ -32,7 +32,25 @@ of curvature (the edge of a wear hollow) looks like a jump that grows with the w
 the synthetic worn 60E1 with 3 µm noise (tests/worn_profiles.py, 12 seeds) this finds the
 R300/R80 joints (±10.5 mm, within 0.6 mm) and the field-side R80/R13 joint and not the
 wear hollow's edges; on the worn S1002's hollow tread 3 of 12 seeds gave a weak spurious
-jump of ~5 /m (docs/geometry.md).
+jump of ~5 /m at t = 6–7 (docs/geometry.md), which is why the threshold is 8 (the 60E1's
+R300/R80 joints reach t = 10–12).
+
+The smoothing length may vary along the profile (``noise`` given, the default for measured
+files): where the shape changes fast (the edge of a wear hollow: the worn 60E1's
+curvature doubles within 2 mm) a long smoothing rounds it, where it is nearly an arc a
+short one leaves noise in the gap. Each point gets the length that balances the two for
+the gap itself: a cubic smoothing spline acts like a fourth-order kernel of width ~L
+(Silverman 1984, "Spline smoothing: the equivalent variable kernel method", Ann. Statist.
+12), so its bias is ∝ L⁴ |r⁗| and its noise variance ∝ σ² h̄ / L (σ the point scatter,
+h̄ the point spacing); the sum is least for L⁹ ∝ σ² h̄ / |r⁗|², taken here as
+
+    L(s) = clip((σ² h̄ / |r⁗(s)|²)^(1/9), ADAPTIVE_RANGE)     (lengths in mm)
+
+with the kernel's constants set to 1 (0.8× and 1.25× this were measured and are worse on
+the worn pair, docs/geometry.md). r⁗ = (y⁗, z⁗) along s comes from a pilot smoothing
+over :data:`PILOT_LENGTH`, itself smoothed over the same length. A varying L is one
+smoothing spline with point weights wᵢ = (L₀/Lᵢ)⁴ and λ = L₀⁴/h̄: locally the penalty
+then balances the data term over Lᵢ.
 """
 
 from __future__ import annotations
@@ -46,8 +64,13 @@ MM = 1e-3
 #: Half width W of the jump test's fit [m]: at 0.1 mm spacing and 3 µm noise the 60E1's
 #: R300/R80 jump (9.2 /m) gives t ≈ 11 over ±8 mm but only ≈ 2 over ±4 mm.
 JUMP_WINDOW = 8.0 * MM
-#: t statistic a curvature jump must reach to be a candidate (pure Gaussian noise: ~2·10⁻⁹ per test).
-JUMP_THRESHOLD = 6.0
+#: t statistic a curvature jump must reach to be a candidate (pure Gaussian noise: ~10⁻¹⁵ per
+#: test; what reaches 6–7 is the cubic's misfit of a wear hollow, not a joint).
+JUMP_THRESHOLD = 8.0
+#: Range [m] of the adaptive smoothing length (guards against a vanishing or huge |r⁗|).
+ADAPTIVE_RANGE = (0.5 * MM, 3.0 * MM)
+#: Smoothing length [m] of the pilot estimate of r⁗ for the adaptive length.
+PILOT_LENGTH = 2.0 * MM
 #: A candidate's jump at W/2 and 3W/4 must agree with W's within this many standard errors.
 JUMP_CONSISTENCY = 3.0
 #: Width [m] of each joint's basis function ½ t|t| exp(−(t/a)²): several smoothing lengths,
@@ -116,8 +139,25 @@ def _refine(y, z, s, i: int, half: float, noise: float) -> tuple[float, np.ndarr
     return float(s[i] + offsets[k]), float(jump[0]) * np.array([-chord[0, 1], chord[0, 0]])
 
 
+def _consistent(y, z, s, position: float, half: float, noise: float) -> bool:
+    """Is the jump at arc length ``position`` [m] one size at W, 3W/4 and W/2?
+
+    Each smaller window's jump must agree with W's within :data:`JUMP_CONSISTENCY` of its
+    own standard errors; the test sits at the refined position, so a window never holds
+    the jump off-centre.
+    """
+    k = int(np.argmin(np.abs(s - position)))
+    fits = [jump_statistics(y, z, f * half, noise, position - s[k], at=k) for f in (1.0, 0.75, 0.5)]
+    d1 = float(fits[0][1][0])
+    return all(float(t[0]) != 0 and abs(float(d[0]) - d1) <= JUMP_CONSISTENCY * abs(float(d[0] / t[0]))
+               for t, d, _ in fits[1:])
+
+
 def curvature_jumps(y, z, noise: float, half: float = JUMP_WINDOW) -> tuple[np.ndarray, np.ndarray]:
     """The curvature jumps the points show (see module docstring).
+
+    Candidates are taken by decreasing |t| at least W apart; each is placed by
+    :func:`_refine` and kept if :func:`_consistent` there.
 
     Args:
         y, z: points [m], shape (n,), y increasing.
@@ -131,22 +171,36 @@ def curvature_jumps(y, z, noise: float, half: float = JUMP_WINDOW) -> tuple[np.n
     """
     noise = max(float(noise), NOISE_FLOOR)
     s = arc_length(y, z)
-    tstat, jump, _ = jump_statistics(y, z, half, noise)
+    tstat, _, _ = jump_statistics(y, z, half, noise)
     mag = np.abs(tstat)
     picks: list[int] = []
     for i in np.flatnonzero(mag > JUMP_THRESHOLD)[np.argsort(-mag[mag > JUMP_THRESHOLD])]:
         if all(abs(s[i] - s[j]) > half for j in picks):
             picks.append(int(i))
-    smaller = [jump_statistics(y, z, f * half, noise) for f in (0.5, 0.75)]
-    kept = []
-    for i in sorted(picks):
-        # Same jump at every scale: |jump(f W) − jump(W)| within k standard errors of jump(f W).
-        if all(t[i] != 0 and abs(d[i] - jump[i]) <= JUMP_CONSISTENCY * abs(d[i] / t[i]) for t, d, _ in smaller):
-            kept.append(_refine(y, z, s, i, half, noise))
+    kept = [_refine(y, z, s, i, half, noise) for i in sorted(picks)]
+    kept = [k for k in kept if _consistent(y, z, s, k[0], half, noise)]
     return np.array([k[0] for k in kept]), np.array([k[1] for k in kept]).reshape(-1, 2)
 
 
-def parametric_smoothing(y, z, length: float, joints=(), jumps=None) -> tuple[np.ndarray, np.ndarray]:
+def adaptive_lengths(s_mm: np.ndarray, coordinates, noise: float) -> np.ndarray:
+    """Local smoothing lengths [m], shape (n,), for points at arc length ``s_mm`` [mm], shape (n,).
+
+    ``coordinates``: (y, z) [mm], each shape (n,), with the curvature jumps taken out;
+    ``noise``: point scatter σ [m]. L = clip((σ² h̄ / |r⁗|²)^(1/9), :data:`ADAPTIVE_RANGE`)
+    (module docstring).
+    """
+    h = s_mm[-1] / (s_mm.size - 1)
+    lam = (PILOT_LENGTH / MM) ** 4 / h
+    # r⁗ as the second difference of the pilot's r'', then smoothed like the pilot.
+    d2 = [make_smoothing_spline(s_mm, v, lam=lam)(s_mm, 2) for v in coordinates]
+    d4 = np.hypot(*[np.gradient(np.gradient(v, s_mm), s_mm) for v in d2])
+    d4 = np.maximum(np.abs(make_smoothing_spline(s_mm, d4, lam=lam)(s_mm)), 1e-12)
+    sigma = max(float(noise), NOISE_FLOOR) / MM
+    lo, hi = ADAPTIVE_RANGE
+    return np.clip((sigma**2 * h / d4**2) ** (1.0 / 9.0) * MM, lo, hi)
+
+
+def parametric_smoothing(y, z, length: float, joints=(), jumps=None, noise: float | None = None):
     """Points [m] smoothed along their arc length s over about ``length`` [m], keeping jumps.
 
     The jumps (``joints``: arc-length positions [m], ``jumps``: the jumps of (y'', z'')
@@ -154,10 +208,13 @@ def parametric_smoothing(y, z, length: float, joints=(), jumps=None) -> tuple[np
     c_j b(s − s_j) (module docstring), the rest of y(s) and z(s) is smoothed by the cubic
     smoothing spline (λ = L⁴/h̄, h̄ the mean point distance) and they are put back. No
     jumps: the plain smoothing spline. Smoothing along s rather than z(y) keeps steep flanks
-    (a flange face at 70°) intact.
+    (a flange face at 70°) intact. With ``noise`` (the point scatter σ [m]) the length varies
+    along the profile (:func:`adaptive_lengths`) and ``length`` is only the reference L₀ of
+    the weights (the result does not depend on it); without, it is ``length`` everywhere.
 
     Returns:
-        (y_smoothed, z_smoothed) [m], each shape (n,).
+        (y_smoothed, z_smoothed, lengths) [m], each shape (n,); lengths: the smoothing
+        length at each point.
     """
     s = arc_length(y, z) / MM
     lam = (length / MM) ** 4 / (s[-1] / (s.size - 1))
@@ -166,8 +223,12 @@ def parametric_smoothing(y, z, length: float, joints=(), jumps=None) -> tuple[np
     # of the profile stay as they are.
     b = 0.5 * t * np.abs(t) * np.exp(-((t * MM / JOINT_BASIS_WIDTH) ** 2))
     coef = 0.5 * MM * (np.zeros((0, 2)) if jumps is None else np.asarray(jumps, dtype=np.float64).reshape(-1, 2))
-    out = []
-    for k, v in enumerate((np.asarray(y) / MM, np.asarray(z) / MM)):
-        part = b @ coef[:, k]
-        out.append((make_smoothing_spline(s, v - part, lam=lam)(s) + part) * MM)
-    return out[0], out[1]
+    parts = [b @ coef[:, k] for k in range(2)]
+    rest = [np.asarray(y) / MM - parts[0], np.asarray(z) / MM - parts[1]]
+    if noise is None:
+        lengths, weights = np.full(s.size, float(length)), None
+    else:
+        lengths = adaptive_lengths(s, rest, noise)
+        weights = (length / lengths) ** 4
+    out = [(make_smoothing_spline(s, v, w=weights, lam=lam)(s) + part) * MM for v, part in zip(rest, parts)]
+    return out[0], out[1], lengths
