@@ -225,29 +225,42 @@ def warm_starts(loads_kn: list[float]) -> dict:
 
 
 def launch_costs(ny: int, nx: int, calls: int = 300) -> dict:
-    """Median wall time [s] of one launch of a 4-argument and of an 8-argument solver kernel
-    on an (ny, nx) grid, and of the same 4-argument update in numpy (what a launch costs
-    beyond its arithmetic on a small grid)."""
+    """Median wall time [s] of one launch of a 4-ndarray and of an 8-ndarray solver kernel on an
+    (ny, nx) grid, with the outer loop serial and parallel (``launch_*_serial_s``,
+    ``launch_*_parallel_s``, alternating call by call), in the mode the solver picks there
+    (``launch_4_args_s``, ``launch_8_args_s``: :func:`tcontact.backend.serial_loops_for`), and of
+    the same 4-array update in numpy (what a launch costs beyond its arithmetic on a small grid)."""
     import numpy as np
     from tcontact.kernels import projection
 
+    from tcontact import backend
+
     rng = np.random.default_rng(0)
-    p, p_old, g, t, u, r = (rng.random((ny, nx)) for _ in range(6))
+    p, p_old, g, t, u, r, h, copy = (rng.random((ny, nx)) for _ in range(8))
     partial = np.zeros((ny, 4))
-
-    def median(fn) -> float:
-        times = []
-        for _ in range(calls):
-            start = time.perf_counter()
-            fn()
-            times.append(time.perf_counter() - start)
-        return statistics.median(times)
-
-    return {
-        "launch_4_args_s": median(lambda: projection.update_direction(g, p, t, 0.5)),
-        "launch_8_args_s": median(lambda: projection.rescale_and_change(p, p_old, 1.0, u, r, 0.1, 1, partial)),
-        "numpy_4_args_s": median(lambda: np.copyto(t, np.where(p > 0.0, g + 0.5 * t, 0.0))),
+    kernels = {
+        "4": lambda serial: projection.update_direction(g, p, t, 0.5, copy, serial),
+        "8": lambda serial: projection.rescale_and_change(p, p_old, 1.0, u, r, 0.1, 1, copy, 0.0, h, g, 0.0,
+                                                          partial, serial),
     }
+    times: dict[str, list[float]] = {}
+    for _ in range(calls):
+        for args, kernel in kernels.items():
+            for mode in ("serial", "parallel"):
+                start = time.perf_counter()
+                kernel(mode == "serial")
+                times.setdefault(f"launch_{args}_args_{mode}_s", []).append(time.perf_counter() - start)
+    out = {key: statistics.median(values[1:]) for key, values in times.items()}  # the first compiles
+    chosen = "serial" if backend.serial_loops_for(ny * nx) else "parallel"
+    for args in kernels:
+        out[f"launch_{args}_args_s"] = out[f"launch_{args}_args_{chosen}_s"]
+    numpy_times = []
+    for _ in range(calls):
+        start = time.perf_counter()
+        np.copyto(t, np.where(p > 0.0, g + 0.5 * t, 0.0))
+        numpy_times.append(time.perf_counter() - start)
+    out["numpy_4_args_s"] = statistics.median(numpy_times)
+    return out
 
 
 def study_rounds(args, loads: list[float], results: dict) -> None:

@@ -6,7 +6,8 @@ these kernels build the Love kernel in wrap-around order on the padded grid and 
 scale a result (the solver's own kernels crop inside their first pass instead).
 
 Layouts: fields have shape (ny, nx) indexed [iy, ix]; padded buffers have shape
-(Ly, Lx) with Ly >= 2ny − 1, Lx >= 2nx − 1.
+(Ly, Lx) with Ly >= 2ny − 1, Lx >= 2nx − 1. ``serial`` (compile time): run the outer loop
+on the calling thread instead of Taichi's parallel for (see :mod:`tcontact.kernels.projection`).
 """
 
 import numpy as np
@@ -36,18 +37,19 @@ def _love_f_stable(X: REAL, Y: REAL) -> REAL:
 
 
 @ti.kernel
-def love_corners(corners: ti.types.ndarray(dtype=REAL, ndim=2), dx: REAL, dy: REAL):
+def love_corners(corners: ti.types.ndarray(dtype=REAL, ndim=2), dx: REAL, dy: REAL, serial: ti.template()):
     """F(X, Y) = X·asinh(Y/|X|) + Y·asinh(X/|Y|) at the cell corners X = (i − ½)dx, Y = (j − ½)dy.
 
     Shape (My + 2, Mx + 2) [m] for offsets 0 … My (Mx) cells: Love's double difference over a
     cell only ever evaluates F there, and each corner is shared by four cells.
     """
+    ti.loop_config(serialize=serial)
     for j, i in ti.ndrange(corners.shape[0], corners.shape[1]):
         corners[j, i] = _love_f_stable((i - 0.5) * dx, (j - 0.5) * dy)
 
 
 @ti.kernel
-def love_from_corners(corners: ti.types.ndarray(dtype=REAL, ndim=2), out: ti.types.ndarray(dtype=REAL, ndim=2)):
+def love_from_corners(corners: ti.types.ndarray(dtype=REAL, ndim=2), out: ti.types.ndarray(dtype=REAL, ndim=2), serial: ti.template()):
     """out[j, i] = Love coefficient at offset (|ox|, |oy|) cells from the corner table, wrap-around order.
 
     The coefficient of offset (ox, oy) depends on |ox| and |oy| only (the kernel is even), and
@@ -55,6 +57,7 @@ def love_from_corners(corners: ti.types.ndarray(dtype=REAL, ndim=2), out: ti.typ
     """
     Ly, Lx = out.shape[0], out.shape[1]
     inv_pi = 1.0 / 3.141592653589793
+    ti.loop_config(serialize=serial)
     for j, i in ti.ndrange(Ly, Lx):
         qy = ti.min(j, Ly - j)
         qx = ti.min(i, Lx - i)
@@ -63,7 +66,7 @@ def love_from_corners(corners: ti.types.ndarray(dtype=REAL, ndim=2), out: ti.typ
         ) * inv_pi
 
 
-def love_kernel_wrapped(out: np.ndarray, dx: float, dy: float) -> None:
+def love_kernel_wrapped(out: np.ndarray, dx: float, dy: float, serial: bool) -> None:
     """Love coefficients (unit pressure, unit E*) in wrap-around order on the padded grid.
 
     out[j, i] holds the coefficient for the offset (ox·dx, oy·dy) with oy = j for
@@ -75,22 +78,24 @@ def love_kernel_wrapped(out: np.ndarray, dx: float, dy: float) -> None:
     never used. Filling them with the kernel's natural continuation (instead of zeros)
     keeps the spectrum positive, which the FFT preconditioner divides by. F is evaluated once
     per cell corner of one quadrant ((Ly/2 + 2)(Lx/2 + 2) values instead of 4·Ly·Lx).
+    ``serial``: run both kernels' loops on the calling thread.
     """
     ly, lx = out.shape
     corners = np.empty((ly // 2 + 2, lx // 2 + 2))
-    love_corners(corners, dx, dy)
-    love_from_corners(corners, out)
+    love_corners(corners, dx, dy, serial)
+    love_from_corners(corners, out, serial)
 
 
 FIELD = ti.types.ndarray(dtype=REAL, ndim=2)
 
 
 @ti.kernel
-def crop_from_padded(padded: ti.types.ndarray(ndim=2), dst: FIELD, scale: REAL):
+def crop_from_padded(padded: ti.types.ndarray(ndim=2), dst: FIELD, scale: REAL, serial: ti.template()):
     """dst[iy, ix] = scale · padded[iy, ix] over the (ny, nx) corner of ``padded`` (ny', Lx >= nx).
 
     ``padded`` may be float64 or float32 (one compiled instance per dtype).
     """
+    ti.loop_config(serialize=serial)
     for iy in range(dst.shape[0]):
         for ix in range(dst.shape[1]):
             dst[iy, ix] = scale * padded[iy, ix]

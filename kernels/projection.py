@@ -15,6 +15,12 @@ so the work between two global reductions is fused into one kernel, and the kern
 consume a convolution read its padded product (``padded``, shape (ny, Lx >= nx), float64 or
 float32) and crop and scale it in their own pass. Arrays typed ``ANY`` may be float64 or
 float32 (one compiled instance per dtype): the transforms' inputs in the search precision.
+
+``serial`` (compile time, one instance per value): True runs the outer loop on the calling
+thread (``ti.loop_config(serialize=True)``), False hands it to Taichi's parallel for. The
+results are the same bit for bit: each row's sums are serial either way.
+:func:`tcontact.backend.serial_loops_for` decides per grid (serial on the CPU below a size,
+where the parallel-for machinery costs more than the loop; never on CUDA).
 """
 
 import taichi as ti
@@ -26,8 +32,9 @@ ANY = ti.types.ndarray(ndim=2)
 
 
 @ti.kernel
-def gap_from_padded(padded: ANY, scale: REAL, h: FIELD, p: FIELD, u: FIELD, g: FIELD, offset: REAL, partial: FIELD):
+def gap_from_padded(padded: ANY, scale: REAL, h: FIELD, p: FIELD, u: FIELD, g: FIELD, offset: REAL, partial: FIELD, serial: ti.template()):
     """u = scale · padded (cropped); g = u + h − offset everywhere; per row: [0] Σ_c g, [1] |c|."""
+    ti.loop_config(serialize=serial)
     for iy in range(g.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -44,8 +51,9 @@ def gap_from_padded(padded: ANY, scale: REAL, h: FIELD, p: FIELD, u: FIELD, g: F
 
 
 @ti.kernel
-def shift_and_norm(g: FIELD, p: FIELD, shift: REAL, partial: FIELD):
+def shift_and_norm(g: FIELD, p: FIELD, shift: REAL, partial: FIELD, serial: ti.template()):
     """g −= shift everywhere; per row: [0] Σ_c g² (the CG residual norm G), [1] Σ_c g."""
+    ti.loop_config(serialize=serial)
     for iy in range(g.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -60,8 +68,9 @@ def shift_and_norm(g: FIELD, p: FIELD, shift: REAL, partial: FIELD):
 
 
 @ti.kernel
-def shift_norm_mask(g: FIELD, p: FIELD, shift: REAL, out: ANY, partial: FIELD):
+def shift_norm_mask(g: FIELD, p: FIELD, shift: REAL, out: ANY, partial: FIELD, serial: ti.template()):
     """g −= shift everywhere; out = g on the contact set, 0 elsewhere; per row: [0] Σ_c g², [1] Σ_c g."""
+    ti.loop_config(serialize=serial)
     for iy in range(g.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -79,8 +88,9 @@ def shift_norm_mask(g: FIELD, p: FIELD, shift: REAL, out: ANY, partial: FIELD):
 
 
 @ti.kernel
-def update_direction(g: FIELD, p: FIELD, t: FIELD, beta: REAL, t_copy: ANY):
+def update_direction(g: FIELD, p: FIELD, t: FIELD, beta: REAL, t_copy: ANY, serial: ti.template()):
     """t = g + β t on the contact set, 0 elsewhere; ``t_copy`` = t in its own precision (the transform's input)."""
+    ti.loop_config(serialize=serial)
     for iy in range(t.shape[0]):
         for ix in range(t.shape[1]):
             tk = ti.cast(0.0, REAL)
@@ -91,8 +101,9 @@ def update_direction(g: FIELD, p: FIELD, t: FIELD, beta: REAL, t_copy: ANY):
 
 
 @ti.kernel
-def contact_sums_from_padded(padded: ANY, scale: REAL, p: FIELD, g: FIELD, partial: FIELD):
+def contact_sums_from_padded(padded: ANY, scale: REAL, p: FIELD, g: FIELD, partial: FIELD, serial: ti.template()):
     """With z = scale · padded (cropped), per row over the contact set: [0] Σ z, [1] Σ z·g."""
+    ti.loop_config(serialize=serial)
     for iy in range(p.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -106,11 +117,12 @@ def contact_sums_from_padded(padded: ANY, scale: REAL, p: FIELD, g: FIELD, parti
 
 
 @ti.kernel
-def direction_from_padded(padded: ANY, scale: REAL, shift: REAL, p: FIELD, t: FIELD, beta: REAL, t_copy: ANY):
+def direction_from_padded(padded: ANY, scale: REAL, shift: REAL, p: FIELD, t: FIELD, beta: REAL, t_copy: ANY, serial: ti.template()):
     """t = (scale · padded − shift) + β t on the contact set, 0 elsewhere; ``t_copy`` = t in its own precision.
 
     The preconditioned gap z = P(scale · padded − shift) is never stored: it only enters t.
     """
+    ti.loop_config(serialize=serial)
     for iy in range(t.shape[0]):
         for ix in range(t.shape[1]):
             tk = ti.cast(0.0, REAL)
@@ -121,8 +133,9 @@ def direction_from_padded(padded: ANY, scale: REAL, shift: REAL, p: FIELD, t: FI
 
 
 @ti.kernel
-def step_dots_from_padded(padded: ANY, scale: REAL, r: FIELD, t: FIELD, g: FIELD, p: FIELD, partial: FIELD):
+def step_dots_from_padded(padded: ANY, scale: REAL, r: FIELD, t: FIELD, g: FIELD, p: FIELD, partial: FIELD, serial: ti.template()):
     """r = scale · padded (cropped: r = K t); per row, over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
+    ti.loop_config(serialize=serial)
     for iy in range(r.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -144,7 +157,7 @@ def step_dots_from_padded(padded: ANY, scale: REAL, r: FIELD, t: FIELD, g: FIELD
 
 
 @ti.kernel
-def update_pressure(p: FIELD, p_old: FIELD, g: FIELD, t: FIELD, tau: REAL, delta: ANY, partial: FIELD):
+def update_pressure(p: FIELD, p_old: FIELD, g: FIELD, t: FIELD, tau: REAL, delta: ANY, partial: FIELD, serial: ti.template()):
     """Step, projection and re-entry in one pass.
 
     p_old = p; on the contact set p = max(p − τ t, 0); where p was 0 and the gap is negative
@@ -152,6 +165,7 @@ def update_pressure(p: FIELD, p_old: FIELD, g: FIELD, t: FIELD, tau: REAL, delta
     the plain step (nonzero only where a point was clipped or re-entered; t is 0 off the set).
     Per row: [0] Σ p, [1] overlap count, [2] new contact count, [3] count of points clipped to 0.
     """
+    ti.loop_config(serialize=serial)
     for iy in range(p.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -187,6 +201,7 @@ def update_pressure(p: FIELD, p_old: FIELD, g: FIELD, t: FIELD, tau: REAL, delta
 def rescale_and_change(
     p: FIELD, p_old: FIELD, scale: REAL, u: FIELD, r: FIELD, tau: REAL, move_u: ti.i32,
     correction: ANY, weight: REAL, h: FIELD, g: FIELD, offset: REAL, partial: FIELD,
+    serial: ti.template(),
 ):
     """p *= scale; per row: [0] Σ|p − p_old|, [1] Σ p. With ``move_u`` also the new displacement and gap.
 
@@ -197,6 +212,7 @@ def rescale_and_change(
     also g = u + h − offset everywhere and per row [2] Σ_c g, [3] |c| over the new contact set
     (as ``gap_from_padded``); with move_u = 0 columns [2] and [3] are 0 and ``correction`` is unread.
     """
+    ti.loop_config(serialize=serial)
     for iy in range(p.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)

@@ -76,6 +76,7 @@ def ensure_initialized(arch: str | None = None) -> str:
         )
     check_backend(name, ti.cfg.arch.name)
     _state["arch"] = name
+    _state["started"] = ti.cfg.arch.name
     return name
 
 
@@ -101,3 +102,33 @@ def check_backend(requested: str, started: str) -> None:
 def current_arch() -> str | None:
     """The initialised arch, or None before the first :func:`ensure_initialized`."""
     return _state.get("arch")
+
+
+#: Arch names (tcontact's and Taichi's) whose kernels run on the host CPU.
+CPU_ARCHS = ("cpu", "x64", "arm64")
+#: On the CPU, a kernel over fewer grid cells than this (512²) runs its loop serially (see
+#: :func:`serial_loops`); from this many on, in Taichi's parallel for. Measured on a 2-core
+#: machine (benchmarks/bench_serial.py, benchmarks/RESULTS.md): serial is never slower up to
+#: 512×386 cells; from 1024×771 on the two ways trade places with the machine's load, and at
+#: 2048×1543 the parallel loop is 1.4–1.9× faster when a core is free.
+SERIAL_BELOW_CELLS = 1 << 18
+
+
+def serial_loops(arch: str, cells: int, below: int | None = None) -> bool:
+    """Whether a kernel over ``cells`` grid cells runs its outer loop serially on ``arch``.
+
+    ``arch``: tcontact's arch name (cpu, cuda, gpu) or Taichi's (x64, arm64, cuda).
+    ``below``: the size limit, default :data:`SERIAL_BELOW_CELLS`. A pure function: True only
+    on the CPU and below the limit. On the CPU a parallel-for launch costs ~110–160 µs more
+    than a serial one with Taichi 1.7.4 (measured, benchmarks/RESULTS.md, issue 17), which is
+    most of a small solve; on CUDA a serial loop would run on one GPU thread, so never there.
+    """
+    limit = SERIAL_BELOW_CELLS if below is None else below
+    return arch in CPU_ARCHS and cells < limit
+
+
+def serial_loops_for(cells: int) -> bool:
+    """:func:`serial_loops` for the backend Taichi runs on (initialising it if it is not yet)."""
+    if "started" not in _state:
+        ensure_initialized()
+    return serial_loops(_state["started"], cells)

@@ -1,4 +1,8 @@
-"""Every Taichi kernel against its numpy twin on small random arrays (odd and even shapes)."""
+"""Every Taichi kernel against its numpy twin on small random arrays (odd and even shapes).
+
+Each kernel runs in both loop modes (``serial``: Taichi's parallel for and the serialized
+loop that :func:`tcontact.backend.serial_loops` picks for small grids on the CPU).
+"""
 
 import numpy as np
 import numpy_twins as twin
@@ -25,38 +29,43 @@ def fields(request, taichi_cpu):
     }
 
 
+@pytest.fixture(params=[False, True], ids=["parallel", "serial"])
+def serial(request):
+    return request.param
+
+
 def partial_for(shape):
     return np.full((shape[0], 4), np.nan)
 
 
-def test_shift_and_norm(fields):
+def test_shift_and_norm(fields, serial):
     f = fields
     g = f["g"].copy()
     part = partial_for(g.shape)
-    projection.shift_and_norm(g, f["p"], 0.3, part)
+    projection.shift_and_norm(g, f["p"], 0.3, part, serial)
     g_ref, sums = twin.shift_and_norm(f["g"], f["p"], 0.3)
     np.testing.assert_allclose(g, g_ref, atol=1e-15)
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13, atol=1e-14)
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_update_direction(fields, dtype):
+def test_update_direction(fields, dtype, serial):
     f = fields
     t = f["t"].copy()
     copy = np.full(t.shape, np.nan, dtype=dtype)
-    projection.update_direction(f["g"], f["p"], t, 0.7, copy)
+    projection.update_direction(f["g"], f["p"], t, 0.7, copy, serial)
     ref = twin.update_direction(f["g"], f["p"], f["t"], 0.7)
     np.testing.assert_allclose(t, ref, atol=1e-15)
     np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
 
 
-def test_update_pressure(fields):
+def test_update_pressure(fields, serial):
     f = fields
     p = f["p"].copy()
     p_old = np.empty_like(p)
     delta = np.full(p.shape, np.nan)
     part = partial_for(p.shape)
-    projection.update_pressure(p, p_old, f["g"], f["t"], 0.4, delta, part)
+    projection.update_pressure(p, p_old, f["g"], f["t"], 0.4, delta, part, serial)
     new, old, delta_ref, sums = twin.update_pressure(f["p"], f["g"], f["t"], 0.4)
     np.testing.assert_allclose(p, new, atol=1e-15)
     np.testing.assert_array_equal(p_old, old)
@@ -66,24 +75,24 @@ def test_update_pressure(fields):
     assert (p >= 0).all()
 
 
-def test_crop_from_padded(taichi_cpu):
+def test_crop_from_padded(taichi_cpu, serial):
     rng = np.random.default_rng(4)
     big = rng.normal(size=(5, 12))
     dst = np.empty((5, 7))
-    crop_from_padded(big, dst, 2.5)
+    crop_from_padded(big, dst, 2.5, serial)
     np.testing.assert_allclose(dst, 2.5 * big[:, :7], rtol=1e-15)
 
 
 @pytest.mark.parametrize("ny, nx, dx, dy", [(4, 5, 1.0, 1.0), (3, 6, 0.5, 2.0), (7, 7, 1e-4, 1e-4)])
-def test_love_kernel_wrapped(ny, nx, dx, dy, taichi_cpu):
+def test_love_kernel_wrapped(ny, nx, dx, dy, taichi_cpu, serial):
     shape = padded_shape(ny, nx)
     out = np.empty(shape)
-    love_kernel_wrapped(out, dx, dy)
+    love_kernel_wrapped(out, dx, dy, serial)
     ref = twin.love_kernel_wrapped(shape, dx, dy)
     np.testing.assert_allclose(out, ref, rtol=1e-13, atol=1e-15 * dx)
 
 
-def test_love_kernel_wrapped_on_a_larger_grid(taichi_cpu):
+def test_love_kernel_wrapped_on_a_larger_grid(taichi_cpu, serial):
     """Far offsets too (up to 60 cells): the corner table against Love's formula cell by cell.
 
     Both lose digits to the cancellation of the double difference far from the cell (the
@@ -91,7 +100,7 @@ def test_love_kernel_wrapped_on_a_larger_grid(taichi_cpu):
     """
     shape = padded_shape(40, 61)
     out = np.empty(shape)
-    love_kernel_wrapped(out, 1e-4, 2e-4)
+    love_kernel_wrapped(out, 1e-4, 2e-4, serial)
     ref = twin.love_kernel_wrapped(shape, 1e-4, 2e-4)
     np.testing.assert_allclose(out, ref, rtol=0, atol=1e-13 * ref.max())
     np.testing.assert_array_equal(out[1:, 1:], out[1:, 1:][::-1, ::-1])  # even in x and y: exactly
@@ -105,12 +114,12 @@ def padded_of(field, extra, dtype=np.float64, seed=5):
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_gap_from_padded(fields, dtype):
+def test_gap_from_padded(fields, dtype, serial):
     f = fields
     padded = padded_of(f["u"], 4, dtype)
     u, g = np.empty_like(f["u"]), np.empty_like(f["u"])
     part = partial_for(g.shape)
-    projection.gap_from_padded(padded, 1.5, f["h"], f["p"], u, g, 0.25, part)
+    projection.gap_from_padded(padded, 1.5, f["h"], f["p"], u, g, 0.25, part, serial)
     u_ref, g_ref, sums = twin.gap_from_padded(padded.astype(np.float64), 1.5, f["h"], f["p"], 0.25)
     np.testing.assert_allclose(u, u_ref, rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(g, g_ref, rtol=1e-15, atol=1e-15)
@@ -118,12 +127,12 @@ def test_gap_from_padded(fields, dtype):
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_shift_norm_mask(fields, dtype):
+def test_shift_norm_mask(fields, dtype, serial):
     f = fields
     g = f["g"].copy()
     out = np.full(g.shape, np.nan, dtype=dtype)
     part = partial_for(g.shape)
-    projection.shift_norm_mask(g, f["p"], 0.3, out, part)
+    projection.shift_norm_mask(g, f["p"], 0.3, out, part, serial)
     g_ref, out_ref, sums = twin.shift_norm_mask(f["g"], f["p"], 0.3)
     np.testing.assert_allclose(g, g_ref, atol=1e-15)
     # float32 output: the rounding of float64 to float32, no more.
@@ -131,46 +140,46 @@ def test_shift_norm_mask(fields, dtype):
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13, atol=1e-14)
 
 
-def test_step_dots_from_padded(fields):
+def test_step_dots_from_padded(fields, serial):
     f = fields
     padded = padded_of(f["r"], 3)
     r = np.empty_like(f["r"])
     part = partial_for(r.shape)
-    projection.step_dots_from_padded(padded, 0.5, r, f["t"], f["g"], f["p"], part)
+    projection.step_dots_from_padded(padded, 0.5, r, f["t"], f["g"], f["p"], part, serial)
     r_ref, sums = twin.step_dots_from_padded(padded, 0.5, f["t"], f["g"], f["p"])
     np.testing.assert_allclose(r, r_ref, rtol=1e-15)
     np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-12, atol=1e-14)
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_contact_sums_from_padded(fields, dtype):
+def test_contact_sums_from_padded(fields, dtype, serial):
     f = fields
     padded = padded_of(f["r"], 5, dtype)
     part = partial_for(f["r"].shape)
-    projection.contact_sums_from_padded(padded, 2.0, f["p"], f["g"], part)
+    projection.contact_sums_from_padded(padded, 2.0, f["p"], f["g"], part, serial)
     sums = twin.contact_sums_from_padded(padded.astype(np.float64), 2.0, f["p"], f["g"])
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-12, atol=1e-14)
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_direction_from_padded(fields, dtype):
+def test_direction_from_padded(fields, dtype, serial):
     f = fields
     padded = padded_of(f["r"], 5, dtype)
     t = f["t"].copy()
     copy = np.full(t.shape, np.nan, dtype=dtype)
-    projection.direction_from_padded(padded, 2.0, 0.2, f["p"], t, 0.7, copy)
+    projection.direction_from_padded(padded, 2.0, 0.2, f["p"], t, 0.7, copy, serial)
     ref = twin.direction_from_padded(padded.astype(np.float64), 2.0, 0.2, f["p"], f["t"], 0.7)
     np.testing.assert_allclose(t, ref, rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
 
 
 @pytest.mark.parametrize("move_u", [0, 1, 2])
-def test_rescale_and_change(fields, move_u):
+def test_rescale_and_change(fields, move_u, serial):
     f = fields
     p, u, g = f["p"].copy(), f["u"].copy(), np.full(f["u"].shape, np.nan)
     correction = padded_of(f["t"], 3, np.float32)
     part = partial_for(p.shape)
-    projection.rescale_and_change(p, f["h"], 1.5, u, f["r"], 0.3, move_u, correction, 0.5, f["g"], g, 0.25, part)
+    projection.rescale_and_change(p, f["h"], 1.5, u, f["r"], 0.3, move_u, correction, 0.5, f["g"], g, 0.25, part, serial)
     q, u_ref, g_ref, sums = twin.rescale_and_change(
         f["p"], f["h"], 1.5, f["u"], f["r"], 0.3, move_u, correction.astype(np.float64), 0.5, f["g"], 0.25
     )
@@ -181,8 +190,8 @@ def test_rescale_and_change(fields, move_u):
     np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-13, atol=1e-14)
 
 
-def test_crop_from_padded_reads_float32(taichi_cpu):
+def test_crop_from_padded_reads_float32(taichi_cpu, serial):
     big = np.random.default_rng(6).normal(size=(4, 9)).astype(np.float32)
     dst = np.empty((4, 6))
-    crop_from_padded(big, dst, 2.5)
+    crop_from_padded(big, dst, 2.5, serial)
     np.testing.assert_allclose(dst, 2.5 * big[:, :6].astype(np.float64), rtol=1e-15)

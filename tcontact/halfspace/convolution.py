@@ -38,7 +38,7 @@ def kernel_spectrum(ny: int, nx: int, dx: float, dy: float) -> np.ndarray:
         return cached
     backend.ensure_initialized()
     kernel = np.empty(shape, dtype=np.float64)
-    love_kernel_wrapped(kernel, float(dx), float(dy))
+    love_kernel_wrapped(kernel, float(dx), float(dy), backend.serial_loops_for(kernel.size))
     # The kernel fills the whole padded grid, so its transform is a plain rfft2.
     spectrum = np.ascontiguousarray(scipy.fft.rfft2(kernel, workers=default_threads(shape)).real)
     _KERNEL_CACHE[key] = spectrum
@@ -61,6 +61,8 @@ class DCFFTConvolution:
         self.transform = transform or ScipyPrunedFFT()
         self.padded_shape = padded_shape(self.ny, self.nx)
         self.kernel_hat = kernel_spectrum(self.ny, self.nx, dx, dy)
+        #: Whether the grid kernels of this grid run their loops serially (:func:`tcontact.backend.serial_loops_for`).
+        self.serial = backend.serial_loops_for(self.ny * self.nx)
         #: u = scale · (first ny rows, first nx columns of the padded product of p).
         self.scale = 1.0 / float(e_star)
         self._inverse_hat: dict[type, np.ndarray] = {}
@@ -101,7 +103,7 @@ class DCFFTConvolution:
     def apply(self, pressure: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """u [m], shape (ny, nx), for pressure [Pa] of shape (ny, nx); written into ``out``."""
         result = np.empty((self.ny, self.nx)) if out is None else out
-        crop_from_padded(self.padded_product(pressure), result, self.scale)
+        crop_from_padded(self.padded_product(pressure), result, self.scale, self.serial)
         return result
 
     def apply_inverse(self, displacement: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -112,5 +114,5 @@ class DCFFTConvolution:
         are clipped there, so the operator stays symmetric positive definite.
         """
         result = np.empty((self.ny, self.nx)) if out is None else out
-        crop_from_padded(self.padded_product(displacement, inverse=True), result, 1.0 / self.scale)
+        crop_from_padded(self.padded_product(displacement, inverse=True), result, 1.0 / self.scale, self.serial)
         return result

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import backend
 from ..halfspace.convolution import DCFFTConvolution
 from ..kernels import projection
 
@@ -109,6 +110,8 @@ class ConstrainedCG:
         self.work = np.empty(shape, dtype=search_dtype)
         # Row partial sums (see kernels.projection); summed here in a fixed order.
         self.partial = np.zeros((shape[0], 4))
+        # Serial kernel loops where the parallel-for machinery costs more than the loop.
+        self.serial = backend.serial_loops_for(h.size)
         self.offset = 0.0 if self.load_control else float(approach)
         self.g_old = 1.0
         self.conjugate = False
@@ -128,7 +131,7 @@ class ConstrainedCG:
         if self.gap_sums is None:
             padded = self.conv.padded_product(self.p)
             projection.gap_from_padded(
-                padded, self.conv.scale, self.h, self.p, self.u, self.g, self.offset, self.partial
+                padded, self.conv.scale, self.h, self.p, self.u, self.g, self.offset, self.partial, self.serial
             )
             self.since_refresh = 0
             sum_g, n_contact = self.partial[:, :2].sum(axis=0)
@@ -138,9 +141,9 @@ class ConstrainedCG:
             return None
         shift = sum_g / n_contact if self.load_control else 0.0
         if self.precondition:
-            projection.shift_norm_mask(self.g, self.p, shift, self.work, self.partial)
+            projection.shift_norm_mask(self.g, self.p, shift, self.work, self.partial, self.serial)
         else:
-            projection.shift_and_norm(self.g, self.p, shift, self.partial)
+            projection.shift_and_norm(self.g, self.p, shift, self.partial, self.serial)
         return n_contact, self.partial[:, 1].sum()
 
     def _direction(self, n_contact: float, sum_g: float) -> float:
@@ -154,21 +157,21 @@ class ConstrainedCG:
         if self.precondition:
             padded = self.conv.padded_product(self.work, inverse=True)
             scale = 1.0 / self.conv.scale
-            projection.contact_sums_from_padded(padded, scale, self.p, self.g, self.partial)
+            projection.contact_sums_from_padded(padded, scale, self.p, self.g, self.partial, self.serial)
             sum_z, sum_zg = self.partial[:, :2].sum(axis=0)
             z_shift = sum_z / n_contact if self.load_control else 0.0
             g_norm = sum_zg - z_shift * sum_g
             beta = g_norm / self.g_old if self.conjugate else 0.0
-            projection.direction_from_padded(padded, scale, z_shift, self.p, self.t, beta, self.work)
+            projection.direction_from_padded(padded, scale, z_shift, self.p, self.t, beta, self.work, self.serial)
         else:
             beta = g_norm / self.g_old if self.conjugate else 0.0
-            projection.update_direction(self.g, self.p, self.t, beta, self.work)
+            projection.update_direction(self.g, self.p, self.t, beta, self.work, self.serial)
         self.g_old = g_norm
         return g_norm
 
     def _update_pressure(self, tau: float) -> tuple[float, float] | None:
         """Step, project, re-enter, rescale, move u; return (force error, change) or None if the force vanished."""
-        projection.update_pressure(self.p, self.p_old, self.g, self.t, tau, self.work, self.partial)
+        projection.update_pressure(self.p, self.p_old, self.g, self.t, tau, self.work, self.partial, self.serial)
         sum_p, n_overlap, n_active, n_clipped = self.partial.sum(axis=0)
         force = sum_p * self.cell_area
         self.conjugate = n_overlap == 0.0
@@ -191,7 +194,7 @@ class ConstrainedCG:
             if n_overlap + n_clipped > 0.0:
                 move_u, correction, weight = 2, self.conv.padded_product(self.work), self.conv.scale
         projection.rescale_and_change(self.p, self.p_old, scale, self.u, self.r, tau, move_u, correction, weight,
-                                      self.h, self.g, self.offset, self.partial)
+                                      self.h, self.g, self.offset, self.partial, self.serial)
         change, total, sum_g, n_contact = self.partial.sum(axis=0)
         self.gap_sums = (sum_g, n_contact) if move_u else None
         self.active_history.append(int(n_active))
@@ -206,7 +209,9 @@ class ConstrainedCG:
         n_contact, sum_g = contact
         g_norm = self._direction(n_contact, sum_g)
         padded = self.conv.padded_product(self.work)
-        projection.step_dots_from_padded(padded, self.conv.scale, self.r, self.t, self.g, self.p, self.partial)
+        projection.step_dots_from_padded(
+            padded, self.conv.scale, self.r, self.t, self.g, self.p, self.partial, self.serial
+        )
         sum_r, sum_rt, sum_t, sum_gt = self.partial.sum(axis=0)
         denominator = sum_rt - (sum_r / n_contact) * sum_t if self.load_control else sum_rt
         if not denominator > 0.0:
@@ -226,7 +231,9 @@ class ConstrainedCG:
     def outcome(self) -> Outcome:
         """Final deformed gap (ny, nx) [m] for the final pressure (u = K p in float64), and the record."""
         padded = self.conv.padded_product(self.p)
-        projection.gap_from_padded(padded, self.conv.scale, self.h, self.p, self.u, self.g, 0.0, self.partial)
+        projection.gap_from_padded(
+            padded, self.conv.scale, self.h, self.p, self.u, self.g, 0.0, self.partial, self.serial
+        )
         sum_g, n_contact = self.partial[:, :2].sum(axis=0)
         if self.load_control:
             final_approach = sum_g / n_contact if n_contact else math.nan

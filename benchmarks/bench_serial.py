@@ -1,0 +1,157 @@
+"""Serialized against parallel Taichi kernel loops on the CPU (issue 17), full solves side by side.
+
+    .venv/bin/python benchmarks/bench_serial.py [--threads 2] [--sizes 64,128,256,512,1024]
+        [--repeat 3] [--workers-at 1024] [--json out/bench_serial.json]
+
+In one process, with ``--threads`` Taichi CPU threads (``TI_CPU_MAX_NUM_THREADS``; the study
+pool's workers run with 1):
+1. the small S1002/60E1 patch of ``bench_small.py`` (y = 3 mm, 10 kN, 0.2 mm cells: the first
+   patch of the first wheel, its grid solve with load control), and
+2. Hertz 460/300 at 100 kN with N cells along the longer side (``GridSettings(cells=N)``,
+   automatic multilevel start, tolerance 1e-8, as bench_floor.py),
+each solved with every kernel loop parallel (``backend.SERIAL_BELOW_CELLS = 0``) and every
+loop serial (``SERIAL_BELOW_CELLS`` above any grid), the two modes alternating solve by
+solve; the best wall time of ``--repeat`` (more for the small patch) and its process (CPU)
+time, the ratio parallel/serial, and max |Δp| / p_max between the two modes' pressures.
+3. At the sizes of ``--workers-at``, serial kernels, scipy.fft with 1 and with 2 workers
+   (``transforms.THREADED_FROM`` moved above and below the padded grid), alternating.
+
+Kernels are compiled and kernel spectra cached by a first solve in each mode, outside the clock.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+
+def parse() -> argparse.Namespace:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--threads", type=int, default=2, help="Taichi CPU threads (TI_CPU_MAX_NUM_THREADS)")
+    ap.add_argument("--sizes", default="64,128,256,512,1024")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--workers-at", default="1024", help="sizes N at which to compare FFT workers 1 and 2")
+    ap.add_argument("--json", help="write the records here")
+    return ap.parse_args()
+
+
+ARGS = parse()
+os.environ["TI_CPU_MAX_NUM_THREADS"] = str(ARGS.threads)
+os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
+
+import numpy as np  # noqa: E402
+
+from tcontact import STEEL, GridSettings, QuadraticGap, backend, combined_modulus, solve_grid  # noqa: E402
+from tcontact.halfspace import transforms  # noqa: E402
+
+ALWAYS, NEVER = 1 << 62, 0
+
+
+def small_patch():
+    """The gap, E* [Pa], load [N] and settings of bench_small.py's y = 3 mm, 10 kN case (first patch)."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from bench_small import study_mapping
+
+    from tcontact.geometry import wheelset
+    from tcontact.geometry.gap import wheel_rail_patches
+    from tcontact.geometry.installation import Installation
+    from tcontact.sweep import study_from_mapping
+    from tcontact.sweep import wheel_rail as wr
+
+    case = [c for c in study_from_mapping(study_mapping([10])).cases() if abs(c.wheelset[0] - 3e-3) < 1e-12][0]
+    position = wr.wheelset_position(case)
+    wheel, rail = wr.profiles_of(case)
+    search = wheelset.wheel_search(wheel, rail, Installation(), wheelset.side_position(wheelset.SIDES[0], position))
+    patch = wheel_rail_patches(search, 10e3, case.e_star)[0]
+    return patch.gap, case.e_star, 10e3, case.grid.settings()
+
+
+def timed_solve(gap, e_star, load, settings):
+    t0, c0 = time.perf_counter(), time.process_time()
+    res = solve_grid(gap, e_star, load=load, settings=settings)
+    return time.perf_counter() - t0, time.process_time() - c0, res
+
+
+def alternate(problem, modes: dict, repeat: int) -> dict:
+    """Solve ``problem`` under each mode (a function that sets it up) in turn, ``repeat`` rounds."""
+    best, pressure, its = {}, {}, {}
+    for name, setup in modes.items():
+        setup()
+        res = solve_grid(problem[0], problem[1], load=problem[2], settings=problem[3])  # compile, cache
+        pressure[name], its[name] = res.pressure.pressure, res.convergence.iterations
+        best[name] = (np.inf, np.inf)
+    for _ in range(repeat):
+        for name, setup in modes.items():
+            setup()
+            wall, cpu, _ = timed_solve(*problem)
+            if wall < best[name][0]:
+                best[name] = (wall, cpu)
+    names = list(modes)
+    a, b = pressure[names[0]], pressure[names[1]]
+    out = {"cells": list(a.shape[::-1]), "its": its[names[0]], "max_dp": float(np.abs(a - b).max() / a.max())}
+    for name in names:
+        out[f"{name}_ms"], out[f"{name}_cpu_ms"] = best[name][0] * 1e3, best[name][1] * 1e3
+    return out
+
+
+def loop_modes() -> dict:
+    return {"parallel": lambda: setattr(backend, "SERIAL_BELOW_CELLS", NEVER),
+            "serial": lambda: setattr(backend, "SERIAL_BELOW_CELLS", ALWAYS)}
+
+
+def worker_modes() -> dict:
+    def workers(n):
+        def setup():
+            backend.SERIAL_BELOW_CELLS = ALWAYS
+            transforms.THREADED_FROM = 1 if n > 1 else ALWAYS
+        return setup
+    return {"fft_1": workers(1), "fft_2": workers(2)}
+
+
+def print_row(label: str, r: dict, a: str, b: str) -> None:
+    print(f"| {label} | {r['cells'][0]}×{r['cells'][1]} | {r['its']} | {r[a + '_ms']:.1f} / {r[a + '_cpu_ms']:.1f} | "
+          f"{r[b + '_ms']:.1f} / {r[b + '_cpu_ms']:.1f} | {r[a + '_ms'] / r[b + '_ms']:.2f}× | "
+          f"{r[a + '_cpu_ms'] / r[b + '_cpu_ms']:.2f}× | {r['max_dp']:.1e} |", flush=True)
+
+
+def main() -> int:
+    backend.ensure_initialized("cpu")
+    e_star = combined_modulus(STEEL, STEEL)
+    threshold = backend.SERIAL_BELOW_CELLS
+    records = {"threads": ARGS.threads, "load_average": os.getloadavg(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+    print(f"{records['date']}, Taichi CPU threads {ARGS.threads}, load average {records['load_average'][0]:.2f}")
+    print("| case | cells | its | parallel time / CPU [ms] | serial time / CPU [ms] | parallel/serial | CPU ratio | max Δp/p_max |")
+    print("|---|---|---|---|---|---|---|---|")
+    r = alternate(small_patch(), loop_modes(), max(10, 10 * ARGS.repeat))
+    records["small_patch"] = r
+    print_row("S1002/60E1 y = 3 mm, 10 kN, 0.2 mm", r, "parallel", "serial")
+    hertz = QuadraticGap(0.46, 0.3)
+    records["hertz"] = {}
+    for n in (int(s) for s in ARGS.sizes.split(",") if s):
+        problem = (hertz, e_star, 100e3, GridSettings(cells=n))
+        r = alternate(problem, loop_modes(), ARGS.repeat if n >= 512 else 3 * ARGS.repeat)
+        records["hertz"][n] = r
+        print_row(f"Hertz 460/300 N = {n}", r, "parallel", "serial")
+    records["fft_workers"] = {}
+    sizes = [int(s) for s in ARGS.workers_at.split(",") if s]
+    if sizes:
+        print("\nserial kernels; scipy.fft workers 1 against 2")
+        print("| case | cells | its | 1 worker time / CPU [ms] | 2 workers time / CPU [ms] | 1/2 | CPU ratio | max Δp/p_max |")
+        print("|---|---|---|---|---|---|---|---|")
+    threaded_from = transforms.THREADED_FROM
+    for n in sizes:
+        r = alternate((hertz, e_star, 100e3, GridSettings(cells=n)), worker_modes(), ARGS.repeat)
+        records["fft_workers"][n] = r
+        print_row(f"Hertz 460/300 N = {n}", r, "fft_1", "fft_2")
+    transforms.THREADED_FROM, backend.SERIAL_BELOW_CELLS = threaded_from, threshold
+    if ARGS.json:
+        with open(ARGS.json, "w") as fh:
+            json.dump(records, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
