@@ -25,8 +25,10 @@ Per case and N, in a fresh subprocess (so peak RSS is that solve's process):
 Counting runs in a separate, instrumented solve; the timed solves are not instrumented.
 
 --baseline-src DIR runs the same children against another source tree (e.g. the previous
-commit: ``git archive main | tar -x -C DIR`` and ``ln -s ../kernels DIR/tcontact/kernels``)
-in the same run and adds its wall and CPU time, the ratios baseline/this, and max |Δp| / p_max
+commit: ``git archive main | tar -x -C DIR``; its ``kernels/`` and ``viz/`` are linked as
+``DIR/tcontact/kernels`` and ``DIR/tcontact/viz`` where those are missing, since the editable
+install maps ``tcontact.kernels`` to this tree's ``kernels/``, and a child whose ``tcontact`` or
+``tcontact.kernels`` came from outside DIR is reported as failed) in the same run and adds its wall and CPU time, the ratios baseline/this, and max |Δp| / p_max
 between the two solutions. On a machine shared with other jobs the CPU ratio is the steadier one.
 """
 
@@ -108,8 +110,21 @@ np.save(out, res.pressure.pressure)
 print(json.dumps({"cells": [fine[1], fine[0]], "its": res.convergence.iterations, "all_its": count["its"],
                   "pairs64": count["float64"], "pairs32": count["float32"], "fine_pairs": count["fine_pairs"], "launches": count["launches"], "time_s": min(times),
                   "cpu_s": cpus[int(np.argmin(times))], "cold_s": cold[0], "cold_cpu_s": cold[1], "pair64_s": min(pair["float64"]), "pair32_s": min(pair["float32"]),
-                  "peak_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+                  "peak_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "modules": [sys.modules["tcontact"].__file__, kproj.__file__]}))
 """
+
+
+def link_package_dirs(src: Path) -> None:
+    """Link ``src/kernels`` and ``src/viz`` as ``src/tcontact/kernels`` and ``src/tcontact/viz`` where missing.
+
+    The setuptools ``package-dir`` mapping installs them there; without the links the baseline
+    would import this tree's kernels through the editable install.
+    """
+    for name in ("kernels", "viz"):
+        link = src / "tcontact" / name
+        if (src / name).is_dir() and not link.exists():
+            link.symlink_to(Path("..") / name)
 
 
 def run_child(case: str, n: int, repeat: int, src: str | None, out: Path) -> dict:
@@ -121,7 +136,11 @@ def run_child(case: str, n: int, repeat: int, src: str | None, out: Path) -> dic
                           capture_output=True, text=True, env=env, cwd=src or None)
     if proc.returncode != 0:
         return {"error": (proc.stderr.strip().splitlines() or ["?"])[-1]}
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+    record = json.loads(proc.stdout.strip().splitlines()[-1])
+    outside = [m for m in record["modules"] if src and not Path(m).resolve().is_relative_to(Path(src).resolve())]
+    if outside:
+        return {"error": f"the baseline imported {', '.join(outside)} from outside {src}"}
+    return record
 
 
 def row(case: str, n: int, r: dict, base: dict | None, dp: float) -> str:
@@ -152,6 +171,8 @@ def main() -> None:
                  "max |Δp|/p_max"]
     print("command: `.venv/bin/python benchmarks/bench_floor.py " + " ".join(sys.argv[1:]) + "`")
     print("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols), flush=True)
+    if args.baseline_src:
+        link_package_dirs(Path(args.baseline_src).resolve())
     with tempfile.TemporaryDirectory(prefix="bench_floor_") as tmp:
         for case in args.cases.split(","):
             for n in (int(s) for s in args.sizes.split(",")):
