@@ -1,11 +1,12 @@
 """Plain numpy versions of the grid steps of ``tcontact.kernels.tangential`` (same
 signatures, in-place outputs), so ``solve_exact(..., kernels=numpy_tangential)`` runs the
-same algorithm without Taichi: the reference of benchmarks/bench_tangential.py."""
+same algorithm without Taichi: the reference of benchmarks/bench_tangential.py. The last
+argument ``serial`` of each step is the kernels' loop mode; numpy has no such choice."""
 
 import numpy as np
 
 
-def rigid_slip(x, y, xi, eta, phi, wx, wy):
+def rigid_slip(x, y, xi, eta, phi, wx, wy, serial=False):
     wx[...] = xi - phi * y[:, None]
     wy[...] = eta + phi * x[None, :]
 
@@ -16,7 +17,7 @@ def _upstream(u):
     return out
 
 
-def shift_target(ux, uy, wx, wy, dq, bound, bx, by):
+def shift_target(ux, uy, wx, wy, dq, bound, bx, by, serial=False):
     inside = bound > 0
     inside[:, -1] = False
     bx[...] = np.where(inside, _upstream(ux) - dq * wx, 0.0)
@@ -30,7 +31,7 @@ def _project(vx, vy, bound):
     return vx * scale, vy * scale
 
 
-def projected_step(yx, yy, ux, uy, bx, by, bound, step, beta, qx, qy, partial):
+def projected_step(yx, yy, ux, uy, bx, by, bound, step, beta, qx, qy, partial, serial=False):
     nx_, ny_ = _project(yx - step * (ux - bx), yy - step * (uy - by), bound)
     dx_, dy_ = nx_ - qx, ny_ - qy
     partial[:, 0] = (dx_**2 + dy_**2).sum(axis=1)
@@ -42,18 +43,18 @@ def projected_step(yx, yy, ux, uy, bx, by, bound, step, beta, qx, qy, partial):
     qy[...] = ny_
 
 
-def project_disks(qx, qy, bound):
+def project_disks(qx, qy, bound, serial=False):
     qx[...], qy[...] = _project(qx, qy, bound)
 
 
-def steady_slip(ux, uy, wx, wy, dx, bound, sx, sy):
+def steady_slip(ux, uy, wx, wy, dx, bound, sx, sy, serial=False):
     inside = bound > 0
     inside[:, -1] = False
     sx[...] = np.where(inside, wx - (_upstream(ux) - ux) / dx, 0.0)
     sy[...] = np.where(inside, wy - (_upstream(uy) - uy) / dx, 0.0)
 
 
-def newton_residual(qx, qy, vx, vy, wx, wy, bound, c, fx, fy, ex, ey, ratio, partial):
+def newton_residual(qx, qy, vx, vy, wx, wy, bound, c, fx, fy, ex, ey, ratio, partial, serial=False):
     inside = bound > 0
     zx, zy = qx - c * (wx - vx), qy - c * (wy - vy)
     mag = np.hypot(zx, zy)
@@ -70,7 +71,7 @@ def newton_residual(qx, qy, vx, vy, wx, wy, bound, c, fx, fy, ex, ey, ratio, par
     partial[:, 2] = slip.sum(axis=1)
 
 
-def newton_jacobian(dx_, dy_, vx, vy, ex, ey, ratio, bound, c, outx, outy):
+def newton_jacobian(dx_, dy_, vx, vy, ex, ey, ratio, bound, c, outx, outy, serial=False):
     tx, ty = dx_ + c * vx, dy_ + c * vy
     dot = ex * tx + ey * ty
     inside = bound > 0
@@ -82,19 +83,19 @@ def _adhesion(bound, ex, ey):
     return (bound > 0) & (ex == 0.0) & (ey == 0.0)
 
 
-def adhesion_antiderivative(vx, vy, ex, ey, bound, dx, ox, oy):
+def adhesion_antiderivative(vx, vy, ex, ey, bound, dx, ox, oy, serial=False):
     adh = _adhesion(bound, ex, ey)
     ox[...] = -dx * np.cumsum(np.where(adh, vx, 0.0)[:, ::-1], axis=1)[:, ::-1]
     oy[...] = -dx * np.cumsum(np.where(adh, vy, 0.0)[:, ::-1], axis=1)[:, ::-1]
 
 
-def precondition_combine(px, py, vx, vy, ex, ey, bound, scale, ox, oy):
+def precondition_combine(px, py, vx, vy, ex, ey, bound, scale, ox, oy, serial=False):
     adh = _adhesion(bound, ex, ey)
     inside = bound > 0
     ox[...] = np.where(adh, scale * px, np.where(inside, vx, 0.0))
     oy[...] = np.where(adh, scale * py, np.where(inside, vy, 0.0))
 
 
-def newton_update(qx, qy, dx_, dy_, t, ox, oy):
+def newton_update(qx, qy, dx_, dy_, t, ox, oy, serial=False):
     ox[...] = qx + t * dx_
     oy[...] = qy + t * dy_

@@ -5,7 +5,8 @@ The material flows through the patch towards −x: the leading edge is at the la
 each row, so the cell upstream of [iy, ix] is [iy, ix + 1]. ``bound`` is the traction bound
 μp [Pa], 0 outside the contact. Reductions are per row into ``partial[iy, k]`` (shape
 (ny, >= 4)) and summed by the caller, as in :mod:`tcontact.kernels.projection`, so sums do
-not depend on thread scheduling.
+not depend on thread scheduling. ``serial`` (compile time): run the outer loop on the calling
+thread instead of Taichi's parallel for (:func:`tcontact.backend.serial_loops_for` decides).
 """
 
 import taichi as ti
@@ -17,19 +18,21 @@ LINE = ti.types.ndarray(dtype=REAL, ndim=1)
 
 
 @ti.kernel
-def rigid_slip(x: LINE, y: LINE, xi: REAL, eta: REAL, phi: REAL, wx: FIELD, wy: FIELD):
+def rigid_slip(x: LINE, y: LINE, xi: REAL, eta: REAL, phi: REAL, wx: FIELD, wy: FIELD, serial: ti.template()):
     """Rigid slip w = (ξ − φ y, η + φ x) [-] at the cell centres (x [m] shape (nx,), y (ny,))."""
+    ti.loop_config(serialize=serial)
     for iy, ix in wx:
         wx[iy, ix] = xi - phi * y[iy]
         wy[iy, ix] = eta + phi * x[ix]
 
 
 @ti.kernel
-def shift_target(ux: FIELD, uy: FIELD, wx: FIELD, wy: FIELD, dq: REAL, bound: FIELD, bx: FIELD, by: FIELD):
+def shift_target(ux: FIELD, uy: FIELD, wx: FIELD, wy: FIELD, dq: REAL, bound: FIELD, bx: FIELD, by: FIELD, serial: ti.template()):
     """Target of one rolling step: b = u(x + δq) − δq·w on contact cells, 0 elsewhere [m].
 
     u(x + δq) is the displacement the material now at x had one step (δq = δx) earlier.
     """
+    ti.loop_config(serialize=serial)
     for iy, ix in bx:
         vx = ti.cast(0.0, REAL)
         vy = ti.cast(0.0, REAL)
@@ -44,6 +47,7 @@ def shift_target(ux: FIELD, uy: FIELD, wx: FIELD, wy: FIELD, dq: REAL, bound: FI
 def projected_step(
     yx: FIELD, yy: FIELD, ux: FIELD, uy: FIELD, bx: FIELD, by: FIELD, bound: FIELD,
     step: REAL, beta: REAL, qx: FIELD, qy: FIELD, partial: FIELD,
+    serial: ti.template(),
 ):
     """One accelerated projected-gradient step, in place on q and y.
 
@@ -51,6 +55,7 @@ def projected_step(
     displacement at the extrapolated point ``y``; then y = q_new + β·(q_new − q). Per row:
     [0] Σ|q_new − q|², [1] Σ|q_new|², [2] Σ (y − q_new)·(q_new − q) (> 0: restart the momentum).
     """
+    ti.loop_config(serialize=serial)
     for iy in range(qx.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -81,8 +86,9 @@ def projected_step(
 
 
 @ti.kernel
-def steady_slip(ux: FIELD, uy: FIELD, wx: FIELD, wy: FIELD, dx: REAL, bound: FIELD, sx: FIELD, sy: FIELD):
+def steady_slip(ux: FIELD, uy: FIELD, wx: FIELD, wy: FIELD, dx: REAL, bound: FIELD, sx: FIELD, sy: FIELD, serial: ti.template()):
     """Steady-rolling slip s = w − ∂u/∂x [-], upwind: ∂u/∂x ≈ (u[ix + 1] − u[ix])/δx; 0 outside."""
+    ti.loop_config(serialize=serial)
     for iy, ix in sx:
         vx = ti.cast(0.0, REAL)
         vy = ti.cast(0.0, REAL)
@@ -94,7 +100,7 @@ def steady_slip(ux: FIELD, uy: FIELD, wx: FIELD, wy: FIELD, dx: REAL, bound: FIE
 
 
 @ti.kernel
-def fastsim_rows(gx: FIELD, gy: FIELD, bound: FIELD, dx: REAL, flex: REAL, qx: FIELD, qy: FIELD, sx: FIELD, sy: FIELD):
+def fastsim_rows(gx: FIELD, gy: FIELD, bound: FIELD, dx: REAL, flex: REAL, qx: FIELD, qy: FIELD, sx: FIELD, sy: FIELD, serial: ti.template()):
     """FASTSIM (Kalker 1982) along every row, marching from the leading edge (largest x).
 
     In adhesion u = L·q and s = w − ∂u/∂x = 0, so each step of length δ lowers q by δ·g with
@@ -104,6 +110,7 @@ def fastsim_rows(gx: FIELD, gy: FIELD, bound: FIELD, dx: REAL, flex: REAL, qx: F
     cell before its first centre. Slip s = flex·(g − (q_prev − q)/δ) [-] with one
     flexibility ``flex`` [m/Pa]: 0 in adhesion.
     """
+    ti.loop_config(serialize=serial)
     for iy in range(qx.shape[0]):
         px = ti.cast(0.0, REAL)
         py = ti.cast(0.0, REAL)
@@ -139,8 +146,9 @@ def fastsim_rows(gx: FIELD, gy: FIELD, bound: FIELD, dx: REAL, flex: REAL, qx: F
 
 
 @ti.kernel
-def project_disks(qx: FIELD, qy: FIELD, bound: FIELD):
+def project_disks(qx: FIELD, qy: FIELD, bound: FIELD, serial: ti.template()):
     """q ← its projection on the disk |q| <= bound of every cell (0 outside the contact)."""
+    ti.loop_config(serialize=serial)
     for iy, ix in qx:
         g = bound[iy, ix]
         vx = ti.cast(0.0, REAL)
@@ -167,10 +175,12 @@ def project_disks(qx: FIELD, qy: FIELD, bound: FIELD):
 def newton_residual(
     qx: FIELD, qy: FIELD, vx: FIELD, vy: FIELD, wx: FIELD, wy: FIELD, bound: FIELD, c: REAL,
     fx: FIELD, fy: FIELD, ex: FIELD, ey: FIELD, ratio: FIELD, partial: FIELD,
+    serial: ti.template(),
 ):
     """F = q − P(z), z = q − c·(w − v) on contact cells (0 elsewhere), and the data of the
     generalised Jacobian: where |z| > μp (slip) ẑ = z/|z| in (ex, ey) and ratio = μp/|z|;
     in adhesion ẑ = 0 and ratio = 1. Per row: [0] Σ|F|², [1] Σ|q|², [2] slip cells."""
+    ti.loop_config(serialize=serial)
     for iy in range(qx.shape[0]):
         s0 = ti.cast(0.0, REAL)
         s1 = ti.cast(0.0, REAL)
@@ -213,9 +223,11 @@ def newton_residual(
 def newton_jacobian(
     dx_: FIELD, dy_: FIELD, vx: FIELD, vy: FIELD, ex: FIELD, ey: FIELD, ratio: FIELD, bound: FIELD,
     c: REAL, outx: FIELD, outy: FIELD,
+    serial: ti.template(),
 ):
     """J d = d − ratio·(I − ẑẑᵀ)(d + c·v), v = D(A d) (the generalised Jacobian of F at the
     point :func:`newton_residual` described); in adhesion that is −c·v. 0 outside contact."""
+    ti.loop_config(serialize=serial)
     for iy, ix in outx:
         ox = ti.cast(0.0, REAL)
         oy = ti.cast(0.0, REAL)
@@ -231,10 +243,11 @@ def newton_jacobian(
 
 
 @ti.kernel
-def adhesion_antiderivative(vx: FIELD, vy: FIELD, ex: FIELD, ey: FIELD, bound: FIELD, dx: REAL, ox: FIELD, oy: FIELD):
+def adhesion_antiderivative(vx: FIELD, vy: FIELD, ex: FIELD, ey: FIELD, bound: FIELD, dx: REAL, ox: FIELD, oy: FIELD, serial: ti.template()):
     """Inverse of the upwind difference along each row on the adhesion part of v:
     o[ix] = −δx Σ_{j >= ix} v[j] over adhesion cells j (contact, ẑ = 0), marching from the
     leading end of the row (largest x). First half of the preconditioner."""
+    ti.loop_config(serialize=serial)
     for iy in range(vx.shape[0]):
         sx = ti.cast(0.0, REAL)
         sy = ti.cast(0.0, REAL)
@@ -249,8 +262,9 @@ def adhesion_antiderivative(vx: FIELD, vy: FIELD, ex: FIELD, ey: FIELD, bound: F
 
 @ti.kernel
 def precondition_combine(px: FIELD, py: FIELD, vx: FIELD, vy: FIELD, ex: FIELD, ey: FIELD, bound: FIELD,
-                         scale: REAL, ox: FIELD, oy: FIELD):
+                         scale: REAL, ox: FIELD, oy: FIELD, serial: ti.template()):
     """Preconditioned vector: scale·p on adhesion cells, v itself on slip cells, 0 outside."""
+    ti.loop_config(serialize=serial)
     for iy, ix in ox:
         rx = ti.cast(0.0, REAL)
         ry = ti.cast(0.0, REAL)
@@ -266,8 +280,9 @@ def precondition_combine(px: FIELD, py: FIELD, vx: FIELD, vy: FIELD, ex: FIELD, 
 
 
 @ti.kernel
-def newton_update(qx: FIELD, qy: FIELD, dx_: FIELD, dy_: FIELD, t: REAL, ox: FIELD, oy: FIELD):
+def newton_update(qx: FIELD, qy: FIELD, dx_: FIELD, dy_: FIELD, t: REAL, ox: FIELD, oy: FIELD, serial: ti.template()):
     """o = q + t·d (the trial point of the line search)."""
+    ti.loop_config(serialize=serial)
     for iy, ix in ox:
         ox[iy, ix] = qx[iy, ix] + t * dx_[iy, ix]
         oy[iy, ix] = qy[iy, ix] + t * dy_[iy, ix]

@@ -46,3 +46,25 @@ def test_both_loop_modes_give_the_same_hertz_pressure(e_star, taichi_cpu, monkey
         pressures[mode] = res.pressure.pressure
     p = pressures["parallel"]
     assert np.abs(pressures["serial"] - p).max() <= 1e-12 * p.max()
+
+
+@pytest.mark.parametrize("method, solver", [("exact", "newton"), ("exact", "transient"), ("fastsim", "newton")])
+def test_both_loop_modes_give_the_same_traction(method, solver, taichi_cpu, monkeypatch):
+    """Kalker's exact theory (Newton and the transient march) and FASTSIM, partial slip with
+    spin on a Hertz patch, with every tangential kernel loop parallel and every loop serial:
+    the same traction to round-off (each row's sums are serial in both modes)."""
+    from tcontact.tangential import TangentialSettings, solve_tangential
+
+    a_curv = 1 / (2 * 0.46)
+    normal = hertz_exact(a_curv, a_curv * 1.5**1.5, 1e5, 1.136e11).to_result()
+    settings = TangentialSettings(cells_per_semi_axis=8, tolerance=1e-9, solver=solver)
+    tractions = {}
+    for mode, limit in (("parallel", NEVER), ("serial", ALWAYS)):
+        monkeypatch.setattr(backend, "SERIAL_BELOW_CELLS", limit)
+        res = solve_tangential(normal, (1e-3, 5e-4, 2.0), 0.3, method=method, settings=settings)
+        assert res.converged
+        assert 0 < res.slip_mask.sum() < (res.pressure > 0).sum()
+        tractions[mode] = res.traction
+    scale = res.pressure.max()
+    for q_parallel, q_serial in zip(tractions["parallel"], tractions["serial"]):
+        assert np.abs(q_serial - q_parallel).max() <= 1e-12 * scale

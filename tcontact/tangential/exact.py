@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from ..backend import ensure_initialized
+from ..backend import ensure_initialized, serial_loops_for
 from .elastic import TangentialOperator
 from .nested import automatic_levels, solve_nested
 from .newton import rigid_slip_fields
@@ -56,7 +56,7 @@ def solve_exact(
     bound = np.ascontiguousarray(friction * patch.pressure, dtype=np.float64)
     ux, uy = _displacement(patch, settings, qx, qy)
     sx, sy = np.zeros((ny, nx)), np.zeros((ny, nx))
-    kernels.steady_slip(ux, uy, wx, wy, dx, bound, sx, sy)
+    kernels.steady_slip(ux, uy, wx, wy, dx, bound, sx, sy, serial_loops_for(ny * nx))
     return build_result(
         "exact", patch, creepage, friction, (qx, qy), (sx, sy),
         steps, residual, converged, time.perf_counter() - start,

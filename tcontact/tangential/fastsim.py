@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 
-from ..backend import ensure_initialized
+from ..backend import ensure_initialized, serial_loops_for
 from .coefficients import creepage_coefficients
 from .exact import build_result
 from .problem import Creepage, PatchGrid, TangentialResult, TangentialSettings
@@ -66,7 +66,7 @@ def solve_fastsim(patch: PatchGrid, creepage: Creepage, friction: float, setting
     gy = np.ascontiguousarray(np.broadcast_to(creepage.eta / l2 + creepage.phi * (xs + 0.5 * dx) / l3, (ny, nx)))
     bound = np.ascontiguousarray(friction * patch.pressure, dtype=np.float64)
     qx, qy, sx, sy = (np.zeros((ny, nx)) for _ in range(4))
-    kern.fastsim_rows(gx, gy, bound, dx, single, qx, qy, sx, sy)
+    kern.fastsim_rows(gx, gy, bound, dx, single, qx, qy, sx, sy, serial_loops_for(ny * nx))
     return build_result(
         "fastsim", patch, creepage, friction, (qx, qy), (sx, sy), 1, 0.0, True, time.perf_counter() - start
     )

@@ -15,6 +15,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..backend import serial_loops_for
 from .newton import rigid_slip_fields, solve_newton
 from .problem import Creepage, PatchGrid, TangentialSettings
 
@@ -67,7 +68,7 @@ def solve_nested(patch: PatchGrid, creepage: Creepage, friction: float, settings
                                   _coarse_settings(settings), kern, levels - 1)
         bound = np.ascontiguousarray(friction * patch.pressure, dtype=np.float64)
         qx, qy = prolong(cx, front, patch.pressure.shape), prolong(cy, front, patch.pressure.shape)
-        kern.project_disks(qx, qy, bound)
+        kern.project_disks(qx, qy, bound, serial_loops_for(bound.size))
         start = (qx, qy)
     wx, wy = rigid_slip_fields(patch, creepage, settings.slip_point, kern)
     return solve_newton(patch, wx, wy, friction, settings, kern, start)

@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from ..backend import ensure_initialized
+from ..backend import ensure_initialized, serial_loops_for
 from .krylov import gmres
 from .problem import Creepage, PatchGrid, TangentialSettings
 from .steady_operator import AdhesionPreconditioner, SteadyRollingOperator
@@ -52,13 +52,14 @@ class NewtonSystem:
         self.wx, self.wy = wx, wy
         self.fields = {k: np.zeros((ny, nx)) for k in ("fx", "fy", "ex", "ey", "ratio", "ax", "ay")}
         self.partial = np.zeros((ny, 4))
+        self.serial = serial_loops_for(ny * nx)
 
     def residual(self, qx: np.ndarray, qy: np.ndarray) -> tuple[float, float, int]:
         """Evaluate F at q into fields fx, fy (and the Jacobian data); (‖F‖, ‖q‖, slip cells)."""
         f = self.fields
         vx, vy = self.op.apply(qx, qy)
         self.kern.newton_residual(qx, qy, vx, vy, self.wx, self.wy, self.bound, self.c,
-                                  f["fx"], f["fy"], f["ex"], f["ey"], f["ratio"], self.partial)
+                                  f["fx"], f["fy"], f["ex"], f["ey"], f["ratio"], self.partial, self.serial)
         sums = self.partial.sum(axis=0)
         return math.sqrt(sums[0]), math.sqrt(sums[1]), int(round(sums[2]))
 
@@ -70,7 +71,8 @@ class NewtonSystem:
         vx, vy = self.op.apply(dx_, dy_)
         out = np.empty(2 * ny * nx)
         ox, oy = out[: ny * nx].reshape(ny, nx), out[ny * nx :].reshape(ny, nx)
-        self.kern.newton_jacobian(dx_, dy_, vx, vy, f["ex"], f["ey"], f["ratio"], self.bound, self.c, ox, oy)
+        self.kern.newton_jacobian(dx_, dy_, vx, vy, f["ex"], f["ey"], f["ratio"], self.bound, self.c, ox, oy,
+                                  self.serial)
         return out
 
     def precondition(self, v: np.ndarray) -> np.ndarray:
@@ -78,11 +80,13 @@ class NewtonSystem:
         ny, nx = self.shape
         f = self.fields
         vx, vy = v[: ny * nx].reshape(ny, nx), v[ny * nx :].reshape(ny, nx)
-        self.kern.adhesion_antiderivative(vx, vy, f["ex"], f["ey"], self.bound, self.dx, f["ax"], f["ay"])
+        self.kern.adhesion_antiderivative(vx, vy, f["ex"], f["ey"], self.bound, self.dx, f["ax"], f["ay"],
+                                          self.serial)
         px, py = self.prec.apply(f["ax"], f["ay"])
         out = np.empty(2 * ny * nx)
         ox, oy = out[: ny * nx].reshape(ny, nx), out[ny * nx :].reshape(ny, nx)
-        self.kern.precondition_combine(px, py, vx, vy, f["ex"], f["ey"], self.bound, -1.0 / self.c, ox, oy)
+        self.kern.precondition_combine(px, py, vx, vy, f["ex"], f["ey"], self.bound, -1.0 / self.c, ox, oy,
+                                       self.serial)
         return out
 
 
@@ -93,7 +97,7 @@ def rigid_slip_fields(patch: PatchGrid, creepage: Creepage, slip_point: str, ker
     x = np.ascontiguousarray(patch.x + shift, dtype=np.float64)
     y = np.ascontiguousarray(patch.y, dtype=np.float64)
     wx, wy = np.zeros((ny, nx)), np.zeros((ny, nx))
-    kern.rigid_slip(x, y, creepage.xi, creepage.eta, creepage.phi, wx, wy)
+    kern.rigid_slip(x, y, creepage.xi, creepage.eta, creepage.phi, wx, wy, serial_loops_for(ny * nx))
     return wx, wy
 
 
@@ -131,7 +135,7 @@ def solve_newton(patch: PatchGrid, wx: np.ndarray, wy: np.ndarray, friction: flo
         dx_, dy_ = d[: ny * nx].reshape(ny, nx), d[ny * nx :].reshape(ny, nx)
         t = 1.0
         for _ in range(12):  # backtracking (Armijo) on ‖F‖; the last trial is kept
-            kern.newton_update(qx, qy, dx_, dy_, t, trial_x, trial_y)
+            kern.newton_update(qx, qy, dx_, dy_, t, trial_x, trial_y, system.serial)
             new_f, new_q, _ = system.residual(trial_x, trial_y)
             if new_f <= (1.0 - 1e-4 * t) * fnorm:
                 break

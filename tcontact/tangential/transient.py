@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from ..backend import serial_loops_for
 from .elastic import TangentialOperator
 from .problem import PatchGrid, TangentialSettings
 
@@ -58,7 +59,8 @@ class AndersonMixer:
         return image - dg @ gamma
 
 
-def _inner_solve(op, state: dict, u0: tuple[np.ndarray, np.ndarray], step: float, iterations: int, kern) -> None:
+def _inner_solve(op, state: dict, u0: tuple[np.ndarray, np.ndarray], step: float, iterations: int, kern,
+                 serial: bool) -> None:
     """FISTA iterations on the shift problem, warm-started at state['qx'], state['qy'].
 
     The restart test of an iteration takes effect in the next one (one kernel per iteration).
@@ -73,7 +75,8 @@ def _inner_solve(op, state: dict, u0: tuple[np.ndarray, np.ndarray], step: float
         if k > 0:
             ux, uy = op.apply(yx, yy)
         t_next = 0.5 * (1.0 + math.sqrt(1.0 + 4.0 * t * t))
-        kern.projected_step(yx, yy, ux, uy, state["bx"], state["by"], state["bound"], step, (t - 1.0) / t_next, qx, qy, partial)
+        kern.projected_step(yx, yy, ux, uy, state["bx"], state["by"], state["bound"], step, (t - 1.0) / t_next, qx, qy, partial,
+                            serial)
         t = 1.0 if partial[:, 2].sum() > 0.0 else t_next
 
 
@@ -93,14 +96,15 @@ def solve_transient(patch: PatchGrid, wx: np.ndarray, wy: np.ndarray, friction: 
     state["wx"], state["wy"] = wx, wy
     state["bound"] = np.ascontiguousarray(friction * patch.pressure, dtype=np.float64)
     state["partial"] = np.zeros((ny, 4))
+    serial = serial_loops_for(ny * nx)
     change, converged, steps = 0.0, False, 0
     mixer = AndersonMixer(settings.anderson_memory)
     for number in range(1, settings.outer_limit + 1):
         steps = number
         ux, uy = op.apply(state["qx"], state["qy"])
-        kern.shift_target(ux, uy, state["wx"], state["wy"], dx, state["bound"], state["bx"], state["by"])
+        kern.shift_target(ux, uy, state["wx"], state["wy"], dx, state["bound"], state["bx"], state["by"], serial)
         before = np.concatenate((state["qx"].ravel(), state["qy"].ravel()))
-        _inner_solve(op, state, (ux, uy), step, settings.inner_iterations, kern)
+        _inner_solve(op, state, (ux, uy), step, settings.inner_iterations, kern, serial)
         after = np.concatenate((state["qx"].ravel(), state["qy"].ravel()))
         norm = float(np.linalg.norm(after))
         change = float(np.linalg.norm(after - before)) / norm if norm > 0.0 else 0.0
@@ -110,5 +114,5 @@ def solve_transient(patch: PatchGrid, wx: np.ndarray, wy: np.ndarray, friction: 
         mixed = mixer.mix(before, after)
         state["qx"][...] = mixed[: ny * nx].reshape(ny, nx)
         state["qy"][...] = mixed[ny * nx :].reshape(ny, nx)
-        kern.project_disks(state["qx"], state["qy"], state["bound"])
+        kern.project_disks(state["qx"], state["qy"], state["bound"], serial)
     return state["qx"], state["qy"], steps, change, converged
