@@ -15,6 +15,11 @@ solve; the best wall time of ``--repeat`` (more for the small patch) and its pro
 time, the ratio parallel/serial, and max |Δp| / p_max between the two modes' pressures.
 3. At the sizes of ``--workers-at``, serial kernels, scipy.fft with 1 and with 2 workers
    (``transforms.THREADED_FROM`` moved above and below the padded grid), alternating.
+4. Kalker's exact tangential solve (Newton, nested start) on a Hertz patch (a/b ≈ 1.5,
+   100 kN, creepages ξ = 1e-3, η = 5e-4, φ = 2 1/m, μ = 0.3: partial slip with spin) at
+   ``--tangential`` cells per semi-axis, both loop modes alternating.
+5. The subsurface block (``block_stresses``, pressure and traction (0.3 p, 0.1 p), 40 depths
+   to 1.5 b) of bench_subsurface.py's Hertz field at ``--subsurface`` n × n cells, both modes.
 
 Kernels are compiled and kernel spectra cached by a first solve in each mode, outside the clock.
 """
@@ -34,6 +39,8 @@ def parse() -> argparse.Namespace:
     ap.add_argument("--sizes", default="64,128,256,512,1024")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--workers-at", default="1024", help="sizes N at which to compare FFT workers 1 and 2")
+    ap.add_argument("--tangential", default="8,16,32", help="cells per semi-axis of the tangential solves")
+    ap.add_argument("--subsurface", default="32,64,128", help="n of the n × n subsurface blocks")
     ap.add_argument("--json", help="write the records here")
     return ap.parse_args()
 
@@ -69,31 +76,57 @@ def small_patch():
     return patch.gap, case.e_star, 10e3, case.grid.settings()
 
 
-def timed_solve(gap, e_star, load, settings):
-    t0, c0 = time.perf_counter(), time.process_time()
+def normal_solve(gap, e_star, load, settings):
+    """A grid solve as (pressure (ny, nx) [Pa], iterations)."""
     res = solve_grid(gap, e_star, load=load, settings=settings)
-    return time.perf_counter() - t0, time.process_time() - c0, res
+    return res.pressure.pressure, res.convergence.iterations
 
 
-def alternate(problem, modes: dict, repeat: int) -> dict:
-    """Solve ``problem`` under each mode (a function that sets it up) in turn, ``repeat`` rounds."""
-    best, pressure, its = {}, {}, {}
+def tangential_solve(normal, cells):
+    """Kalker's exact tangential solve of part 4 as (q_x (ny, nx) [Pa], Newton steps)."""
+    from tcontact.tangential import TangentialSettings, solve_tangential
+
+    res = solve_tangential(normal, (1e-3, 5e-4, 2.0), 0.3, settings=TangentialSettings(cells_per_semi_axis=cells))
+    return res.traction[0], res.iterations
+
+
+def subsurface_solve(n):
+    """Part 5: von Mises stress (nz, n, n) [Pa] of the block, and its depth count."""
+    from bench_subsurface import hertz_field
+
+    from tcontact.subsurface import block_stresses
+
+    field = hertz_field(n)
+    depths = np.linspace(0.0, 1.5 * 5.4e-3, 40)
+    block = block_stresses(field, depths, 0.3, keep_components=False,
+                           traction=(0.3 * field.pressure, 0.1 * field.pressure))
+    return block.von_mises, depths.size
+
+
+def alternate(solve, modes: dict, repeat: int) -> dict:
+    """Run ``solve()`` under each mode (a function that sets it up) in turn, ``repeat`` rounds.
+
+    Best and median wall time and the process time of the best, per mode [ms]; the field
+    ``solve`` returns is compared between the two modes (max |Δ| / max).
+    """
+    times, field, its = {}, {}, {}
     for name, setup in modes.items():
         setup()
-        res = solve_grid(problem[0], problem[1], load=problem[2], settings=problem[3])  # compile, cache
-        pressure[name], its[name] = res.pressure.pressure, res.convergence.iterations
-        best[name] = (np.inf, np.inf)
+        field[name], its[name] = solve()  # compile, cache
+        times[name] = []
     for _ in range(repeat):
         for name, setup in modes.items():
             setup()
-            wall, cpu, _ = timed_solve(*problem)
-            if wall < best[name][0]:
-                best[name] = (wall, cpu)
+            t0, c0 = time.perf_counter(), time.process_time()
+            solve()
+            times[name].append((time.perf_counter() - t0, time.process_time() - c0))
     names = list(modes)
-    a, b = pressure[names[0]], pressure[names[1]]
-    out = {"cells": list(a.shape[::-1]), "its": its[names[0]], "max_dp": float(np.abs(a - b).max() / a.max())}
+    a, b = field[names[0]], field[names[1]]
+    out = {"cells": list(a.shape[::-1]), "its": its[names[0]], "max_dp": float(np.abs(a - b).max() / np.abs(a).max())}
     for name in names:
-        out[f"{name}_ms"], out[f"{name}_cpu_ms"] = best[name][0] * 1e3, best[name][1] * 1e3
+        best = min(times[name])
+        out[f"{name}_ms"], out[f"{name}_cpu_ms"] = best[0] * 1e3, best[1] * 1e3
+        out[f"{name}_median_ms"] = float(np.median([t[0] for t in times[name]])) * 1e3
     return out
 
 
@@ -112,9 +145,17 @@ def worker_modes() -> dict:
 
 
 def print_row(label: str, r: dict, a: str, b: str) -> None:
-    print(f"| {label} | {r['cells'][0]}×{r['cells'][1]} | {r['its']} | {r[a + '_ms']:.1f} / {r[a + '_cpu_ms']:.1f} | "
-          f"{r[b + '_ms']:.1f} / {r[b + '_cpu_ms']:.1f} | {r[a + '_ms'] / r[b + '_ms']:.2f}× | "
-          f"{r[a + '_cpu_ms'] / r[b + '_cpu_ms']:.2f}× | {r['max_dp']:.1e} |", flush=True)
+    print(f"| {label} | {r['cells'][0]}×{r['cells'][1]} | {r['its']} | "
+          f"{r[a + '_ms']:.1f} / {r[a + '_median_ms']:.1f} / {r[a + '_cpu_ms']:.1f} | "
+          f"{r[b + '_ms']:.1f} / {r[b + '_median_ms']:.1f} / {r[b + '_cpu_ms']:.1f} | {r[a + '_ms'] / r[b + '_ms']:.2f}× | "
+          f"{r[a + '_median_ms'] / r[b + '_median_ms']:.2f}× | {r[a + '_cpu_ms'] / r[b + '_cpu_ms']:.2f}× | "
+          f"{r['max_dp']:.1e} |", flush=True)
+
+
+def header(a: str, b: str) -> None:
+    print(f"| case | cells | its | {a} best / median / CPU [ms] | {b} best / median / CPU [ms] | {a}/{b} best | "
+          f"median | CPU | max Δ/max |")
+    print("|---|---|---|---|---|---|---|---|---|")
 
 
 def main() -> int:
@@ -123,30 +164,53 @@ def main() -> int:
     threshold = backend.SERIAL_BELOW_CELLS
     records = {"threads": ARGS.threads, "load_average": os.getloadavg(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     print(f"{records['date']}, Taichi CPU threads {ARGS.threads}, load average {records['load_average'][0]:.2f}")
-    print("| case | cells | its | parallel time / CPU [ms] | serial time / CPU [ms] | parallel/serial | CPU ratio | max Δp/p_max |")
-    print("|---|---|---|---|---|---|---|---|")
-    r = alternate(small_patch(), loop_modes(), max(10, 10 * ARGS.repeat))
+    header("parallel", "serial")
+    small = small_patch()
+    r = alternate(lambda: normal_solve(*small), loop_modes(), max(10, 10 * ARGS.repeat))
     records["small_patch"] = r
     print_row("S1002/60E1 y = 3 mm, 10 kN, 0.2 mm", r, "parallel", "serial")
     hertz = QuadraticGap(0.46, 0.3)
     records["hertz"] = {}
     for n in (int(s) for s in ARGS.sizes.split(",") if s):
         problem = (hertz, e_star, 100e3, GridSettings(cells=n))
-        r = alternate(problem, loop_modes(), ARGS.repeat if n >= 512 else 3 * ARGS.repeat)
+        r = alternate(lambda p=problem: normal_solve(*p), loop_modes(), ARGS.repeat if n >= 512 else 3 * ARGS.repeat)
         records["hertz"][n] = r
         print_row(f"Hertz 460/300 N = {n}", r, "parallel", "serial")
     records["fft_workers"] = {}
     sizes = [int(s) for s in ARGS.workers_at.split(",") if s]
     if sizes:
         print("\nserial kernels; scipy.fft workers 1 against 2")
-        print("| case | cells | its | 1 worker time / CPU [ms] | 2 workers time / CPU [ms] | 1/2 | CPU ratio | max Δp/p_max |")
-        print("|---|---|---|---|---|---|---|---|")
+        header("fft_1", "fft_2")
     threaded_from = transforms.THREADED_FROM
     for n in sizes:
-        r = alternate((hertz, e_star, 100e3, GridSettings(cells=n)), worker_modes(), ARGS.repeat)
+        problem = (hertz, e_star, 100e3, GridSettings(cells=n))
+        r = alternate(lambda p=problem: normal_solve(*p), worker_modes(), ARGS.repeat)
         records["fft_workers"][n] = r
         print_row(f"Hertz 460/300 N = {n}", r, "fft_1", "fft_2")
     transforms.THREADED_FROM, backend.SERIAL_BELOW_CELLS = threaded_from, threshold
+    from tcontact import hertz_exact
+
+    curvature = 1 / (2 * 0.46)
+    normal = hertz_exact(curvature, curvature * 1.5**1.5, 1e5, e_star).to_result()
+    records["tangential"] = {}
+    sizes = [int(s) for s in ARGS.tangential.split(",") if s]
+    if sizes:
+        print("\nKalker's exact tangential solve (Newton), Hertz patch a/b ≈ 1.5, partial slip with spin")
+        header("parallel", "serial")
+    for n in sizes:
+        r = alternate(lambda n=n: tangential_solve(normal, n), loop_modes(), 3 * ARGS.repeat)
+        records["tangential"][n] = r
+        print_row(f"{n} cells per semi-axis", r, "parallel", "serial")
+    records["subsurface"] = {}
+    sizes = [int(s) for s in ARGS.subsurface.split(",") if s]
+    if sizes:
+        print("\nSubsurface block, Hertz pressure and traction, 40 depths ('its': depths)")
+        header("parallel", "serial")
+    for n in sizes:
+        r = alternate(lambda n=n: subsurface_solve(n), loop_modes(), ARGS.repeat)
+        records["subsurface"][n] = r
+        print_row(f"{n} × {n}", r, "parallel", "serial")
+    backend.SERIAL_BELOW_CELLS = threshold
     if ARGS.json:
         with open(ARGS.json, "w") as fh:
             json.dump(records, fh, indent=1)
