@@ -18,8 +18,6 @@ time, the ratio parallel/serial, and max |Δp| / p_max between the two modes' pr
 4. Kalker's exact tangential solve (Newton, nested start) on a Hertz patch (a/b ≈ 1.5,
    100 kN, creepages ξ = 1e-3, η = 5e-4, φ = 2 1/m, μ = 0.3: partial slip with spin) at
    ``--tangential`` cells per semi-axis, both loop modes alternating.
-5. The subsurface block (``block_stresses``, pressure and traction (0.3 p, 0.1 p), 40 depths
-   to 1.5 b) of bench_subsurface.py's Hertz field at ``--subsurface`` n × n cells, both modes.
 
 Kernels are compiled and kernel spectra cached by a first solve in each mode, outside the clock.
 """
@@ -40,7 +38,6 @@ def parse() -> argparse.Namespace:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--workers-at", default="1024", help="sizes N at which to compare FFT workers 1 and 2")
     ap.add_argument("--tangential", default="8,16,32", help="cells per semi-axis of the tangential solves")
-    ap.add_argument("--subsurface", default="32,64,128", help="n of the n × n subsurface blocks")
     ap.add_argument("--json", help="write the records here")
     return ap.parse_args()
 
@@ -88,19 +85,6 @@ def tangential_solve(normal, cells):
 
     res = solve_tangential(normal, (1e-3, 5e-4, 2.0), 0.3, settings=TangentialSettings(cells_per_semi_axis=cells))
     return res.traction[0], res.iterations
-
-
-def subsurface_solve(n):
-    """Part 5: von Mises stress (nz, n, n) [Pa] of the block, and its depth count."""
-    from bench_subsurface import hertz_field
-
-    from tcontact.subsurface import block_stresses
-
-    field = hertz_field(n)
-    depths = np.linspace(0.0, 1.5 * 5.4e-3, 40)
-    block = block_stresses(field, depths, 0.3, keep_components=False,
-                           traction=(0.3 * field.pressure, 0.1 * field.pressure))
-    return block.von_mises, depths.size
 
 
 def alternate(solve, modes: dict, repeat: int) -> dict:
@@ -201,15 +185,6 @@ def main() -> int:
         r = alternate(lambda n=n: tangential_solve(normal, n), loop_modes(), 3 * ARGS.repeat)
         records["tangential"][n] = r
         print_row(f"{n} cells per semi-axis", r, "parallel", "serial")
-    records["subsurface"] = {}
-    sizes = [int(s) for s in ARGS.subsurface.split(",") if s]
-    if sizes:
-        print("\nSubsurface block, Hertz pressure and traction, 40 depths ('its': depths)")
-        header("parallel", "serial")
-    for n in sizes:
-        r = alternate(lambda n=n: subsurface_solve(n), loop_modes(), ARGS.repeat)
-        records["subsurface"][n] = r
-        print_row(f"{n} × {n}", r, "parallel", "serial")
     backend.SERIAL_BELOW_CELLS = threshold
     if ARGS.json:
         with open(ARGS.json, "w") as fh:

@@ -13,8 +13,7 @@ closed-form eigenvalues of a symmetric 3 × 3 matrix (Smith, Comm. ACM 4, 168, 1
 
 Layouts: nodes (6·loads, Ly//2 + 2, Lx//2 + 2); kernel quadrants (6·loads, Ly//2 + 1, Lx//2 + 1),
 component order (xx, yy, zz, yz, xz, xy) per load (pressure, qx, qy); component fields (6, ny, nx) [Pa]; measures (2, ny, nx):
-von Mises, Tresca [Pa]. ``serial`` (compile time): run the outer loop on the calling thread
-instead of Taichi's parallel for (:func:`tcontact.backend.serial_loops_for` decides).
+von Mises, Tresca [Pa].
 """
 
 import taichi as ti
@@ -107,7 +106,6 @@ def corner_nodes(
     z: REAL,
     nu: REAL,
     loads: ti.i32,
-    serial: ti.template(),
 ):
     """out[c, n, m]: corner functions (2π × the stress shares, components (xx, yy, zz, yz, xz,
     xy)) at the cell-corner node X = (m − ½)·dx, Y = (n − ½)·dy, depth z [m]; rows 0–5 for
@@ -117,7 +115,6 @@ def corner_nodes(
     so one evaluation per node serves four cells: a quarter of the transcendental work of
     evaluating each cell's corners.
     """
-    ti.loop_config(serialize=serial)
     for n, m in ti.ndrange(out.shape[1], out.shape[2]):
         X = (m - 0.5) * dx
         Y = (n - 0.5) * dy
@@ -138,11 +135,10 @@ def corner_nodes(
 
 
 @ti.kernel
-def quadrant_from_nodes(nodes: ti.types.ndarray(dtype=REAL, ndim=3), out: ti.types.ndarray(dtype=REAL, ndim=3), serial: ti.template()):
+def quadrant_from_nodes(nodes: ti.types.ndarray(dtype=REAL, ndim=3), out: ti.types.ndarray(dtype=REAL, ndim=3)):
     """out[c, j, i]: stress kernel c [Pa/Pa] at the offset (i·dx, j·dy), i, j >= 0, the double
     difference over its cell's corners of ``nodes`` (from :func:`corner_nodes`) divided by 2π.
     The other quadrants follow from each component's parity in x and y."""
-    ti.loop_config(serialize=serial)
     for c, j, i in ti.ndrange(out.shape[0], out.shape[1], out.shape[2]):
         out[c, j, i] = (nodes[c, j + 1, i + 1] - nodes[c, j + 1, i] - nodes[c, j, i + 1] + nodes[c, j, i]) / (2.0 * PI)
 
@@ -154,7 +150,6 @@ def spectral_sum(
     py: ti.types.ndarray(dtype=ti.i32, ndim=1),
     load_hat: ti.types.ndarray(ndim=3),
     out: ti.types.ndarray(ndim=3),
-    serial: ti.template(),
 ):
     """out[c] = Σ_l K̂[6l + c] · L̂[l] on the half spectrum (Ly, Lx//2 + 1), complex numbers
     stored as (re, im) pairs along the last axis of ``load_hat`` and ``out``.
@@ -168,7 +163,6 @@ def spectral_sum(
     ly = load_hat.shape[1]
     hy = ly // 2
     loads = load_hat.shape[0]
-    ti.loop_config(serialize=serial)
     for c, ky, kx in ti.ndrange(out.shape[0], out.shape[1], out.shape[2] // 2):
         mirrored = ky > hy
         kq = ky
@@ -203,9 +197,8 @@ def spectral_sum(
 
 
 @ti.kernel
-def stress_measures(comps: ti.types.ndarray(dtype=REAL, ndim=3), out: ti.types.ndarray(dtype=REAL, ndim=3), serial: ti.template()):
+def stress_measures(comps: ti.types.ndarray(dtype=REAL, ndim=3), out: ti.types.ndarray(dtype=REAL, ndim=3)):
     """out[0] = von Mises, out[1] = σ1 − σ3 (Tresca) of the components comps[0..5] [Pa]."""
-    ti.loop_config(serialize=serial)
     for j, i in ti.ndrange(comps.shape[1], comps.shape[2]):
         sxx = comps[0, j, i]
         syy = comps[1, j, i]

@@ -69,23 +69,3 @@ def test_both_loop_modes_give_the_same_traction(method, solver, taichi_cpu, monk
     for q_parallel, q_serial in zip(tractions["parallel"], tractions["serial"]):
         assert np.abs(q_serial - q_parallel).max() <= 1e-12 * scale
 
-
-def test_both_loop_modes_give_the_same_subsurface_stresses(taichi_cpu, monkeypatch):
-    """The subsurface block (pressure and traction, a few depths) in both loop modes: the same
-    von Mises and Tresca stresses to round-off (every kernel there is element-wise)."""
-    from tcontact.results import PressureField
-    from tcontact.subsurface import block_stresses
-
-    a, b, n = 7.2e-3, 5.4e-3, 12
-    x = (np.arange(n) - (n - 1) / 2) * 2.5 * a / n
-    y = x * b / a
-    p = 1e9 * np.sqrt(np.clip(1.0 - (x[None, :] / a) ** 2 - (y[:, None] / b) ** 2, 0.0, None))
-    field = PressureField(x=x, y=y, pressure=p, contact=p > 0)
-    blocks = {}
-    for mode, limit in (("parallel", NEVER), ("serial", ALWAYS)):
-        monkeypatch.setattr(backend, "SERIAL_BELOW_CELLS", limit)
-        blocks[mode] = block_stresses(field, [0.0, 1e-3, 4e-3], 0.3, keep_components=False,
-                                      traction=(0.3 * p, 0.1 * p))
-    for name in ("von_mises", "tresca"):
-        ref = getattr(blocks["parallel"], name)
-        assert np.abs(getattr(blocks["serial"], name) - ref).max() <= 1e-12 * ref.max()

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.fft
 
-from ..backend import ensure_initialized, serial_loops_for
+from ..backend import ensure_initialized
 from ..errors import InvalidInputError
 from ..kernels.subsurface import corner_nodes, quadrant_from_nodes, spectral_sum, stress_measures
 from ..results import PressureField
@@ -121,16 +121,11 @@ class DepthKernels:
         ]
         self.total = np.empty((6, ly, lx // 2 + 1), dtype=PRECISIONS_COMPLEX[np.dtype(dtype).name])
         self.dtype, self.workers = dtype, workers
-        # Each kernel's loop mode by its elements (components × grid points): the corner
-        # functions cost far more per point than the solver's element-wise passes.
-        self.serial = {name: serial_loops_for(size) for name, size in (
-            ("nodes", self.nodes.size), ("quadrant", self.quadrant.size), ("sum", self.total.size),
-            ("measures", 6 * shape[0] * shape[1]))}
 
     def quadrant_spectra(self, z: float) -> np.ndarray:
         """(6·loads, Ly//2 + 1, Lx//2 + 1) real transforms of the kernel quadrants at depth ``z`` [m]."""
-        corner_nodes(self.nodes, self.cell[0], self.cell[1], z, self.nu, self.loads, self.serial["nodes"])
-        quadrant_from_nodes(self.nodes, self.quadrant, self.serial["quadrant"])
+        corner_nodes(self.nodes, self.cell[0], self.cell[1], z, self.nu, self.loads)
+        quadrant_from_nodes(self.nodes, self.quadrant)
         for rows, ox, oy in self.groups:
             q = self.quadrant[rows].astype(self.dtype, copy=False)
             q = parity_transform(parity_transform(q, ox, 2, self.workers), oy, 1, self.workers)
@@ -147,7 +142,7 @@ class DepthKernels:
         (the column transform on all columns, the row transform only on the ny rows kept)."""
         ny, nx = self.shape
         real = self.total.real.dtype
-        spectral_sum(quadrant_hat, self.px, self.py, load_hat.view(real), self.total.view(real), self.serial["sum"])
+        spectral_sum(quadrant_hat, self.px, self.py, load_hat.view(real), self.total.view(real))
         cols = scipy.fft.ifft(self.total, axis=1, workers=self.workers)
         rows = scipy.fft.irfft(cols[:, :ny], n=self.padded[1], axis=2, workers=self.workers)
         return np.ascontiguousarray(rows[:, :, :nx], dtype=np.float64)
@@ -202,7 +197,7 @@ def block_stresses(
     measures = np.empty((2, ny, nx))
     for k, depth in enumerate(z):
         comps = ops.components(ops.quadrant_spectra(float(depth)), load_hat)
-        stress_measures(comps, measures, ops.serial["measures"])
+        stress_measures(comps, measures)
         vm[k], tr[k], txz[k] = measures[0], measures[1], comps[4]
         if comps_all is not None:
             comps_all[k] = np.moveaxis(comps, 0, -1)
