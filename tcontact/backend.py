@@ -5,7 +5,8 @@ before their first kernel launch. The arch comes from the argument, else the env
 variable ``TCONTACT_ARCH`` (cpu, cuda, gpu), else cpu. Vulkan and Metal are refused: they
 cannot run f64 kernels. CUDA requested where there is none runs on the CPU with a warning. Precision is f64
 (:data:`tcontact.kernels.REAL`). Taichi's offline cache is on, so a second process reuses the
-compiled kernels instead of recompiling them.
+compiled kernels instead of recompiling them. :func:`serial_loops` is the one policy for the
+kernels' compile-time loop switch (serial on the CPU for small grids, never on CUDA).
 """
 
 from __future__ import annotations
@@ -106,12 +107,13 @@ def current_arch() -> str | None:
 
 #: Arch names (tcontact's and Taichi's) whose kernels run on the host CPU.
 CPU_ARCHS = ("cpu", "x64", "arm64")
-#: On the CPU, a kernel over fewer grid cells than this (512²) runs its loop serially (see
+#: On the CPU, a kernel over fewer grid cells than this (362²) runs its loop serially (see
 #: :func:`serial_loops`); from this many on, in Taichi's parallel for. Measured on a 2-core
-#: machine (benchmarks/bench_serial.py, benchmarks/RESULTS.md): serial is never slower up to
-#: 512×386 cells; from 1024×771 on the two ways trade places with the machine's load, and at
-#: 2048×1543 the parallel loop is 1.4–1.9× faster when a core is free.
-SERIAL_BELOW_CELLS = 1 << 18
+#: machine shared with other jobs (benchmarks/bench_serial.py, benchmarks/RESULTS.md, issue 17):
+#: whole solves up to 256×193 cells are 1.03–2× faster serial (2× with one Taichi thread, as
+#: the study pool's workers run), at 512×386 and 1024×771 the two trade places with the load,
+#: and a single pass over 1543×2048 cells is 1.4–1.9× faster parallel when a core is free.
+SERIAL_BELOW_CELLS = 1 << 17
 
 
 def serial_loops(arch: str, cells: int, below: int | None = None) -> bool:
@@ -119,9 +121,9 @@ def serial_loops(arch: str, cells: int, below: int | None = None) -> bool:
 
     ``arch``: tcontact's arch name (cpu, cuda, gpu) or Taichi's (x64, arm64, cuda).
     ``below``: the size limit, default :data:`SERIAL_BELOW_CELLS`. A pure function: True only
-    on the CPU and below the limit. On the CPU a parallel-for launch costs ~110–160 µs more
-    than a serial one with Taichi 1.7.4 (measured, benchmarks/RESULTS.md, issue 17), which is
-    most of a small solve; on CUDA a serial loop would run on one GPU thread, so never there.
+    on the CPU and below the limit. On a busy CPU a parallel-for launch waits for Taichi's pool
+    threads to be scheduled, which on small grids costs more than the loop itself (Taichi
+    1.7.4); on CUDA a serial loop would run on one GPU thread, so never there.
     """
     limit = SERIAL_BELOW_CELLS if below is None else below
     return arch in CPU_ARCHS and cells < limit
