@@ -15,6 +15,11 @@ solve; the best wall time of ``--repeat`` (more for the small patch) and its pro
 time, the ratio parallel/serial, and max |Δp| / p_max between the two modes' pressures.
 3. At the sizes of ``--workers-at``, serial kernels, scipy.fft with 1 and with 2 workers
    (``transforms.THREADED_FROM`` moved above and below the padded grid), alternating.
+With ``--baseline-src DIR`` first, before/after: the small patch of 1. solved ``--calls`` times in
+a fresh process of this tree (its default loop policy) and of the tree DIR (e.g. the previous
+commit, ``git archive main | tar -x -C DIR``; run as bench_floor.py runs its baseline), the
+two alternating for ``--repeat`` rounds, each process with ``--threads`` Taichi threads;
+best, median and mean wall time and CPU time per solve of the best round, and max |Δp|/p_max.
 4. Kalker's exact tangential solve (Newton, nested start) on a Hertz patch (a/b ≈ 1.5,
    100 kN, creepages ξ = 1e-3, η = 5e-4, φ = 2 1/m, μ = 0.3: partial slip with spin) at
    ``--tangential`` cells per semi-axis, both loop modes alternating.
@@ -27,8 +32,20 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
+
+import numpy as np
+
+from tcontact import STEEL, GridSettings, QuadraticGap, backend, combined_modulus, solve_grid
+from tcontact.halfspace import transforms
+
+HERE = Path(__file__).resolve().parent
+#: The command line, parsed by main() (the before/after children import this module).
+ARGS = argparse.Namespace()
 
 
 def parse() -> argparse.Namespace:
@@ -38,25 +55,17 @@ def parse() -> argparse.Namespace:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--workers-at", default="1024", help="sizes N at which to compare FFT workers 1 and 2")
     ap.add_argument("--tangential", default="8,16,32", help="cells per semi-axis of the tangential solves")
+    ap.add_argument("--baseline-src", help="source tree to compare the small patch with (before/after)")
+    ap.add_argument("--calls", type=int, default=50, help="solves per process of the before/after comparison")
     ap.add_argument("--json", help="write the records here")
     return ap.parse_args()
-
-
-ARGS = parse()
-os.environ["TI_CPU_MAX_NUM_THREADS"] = str(ARGS.threads)
-os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
-
-import numpy as np  # noqa: E402
-
-from tcontact import STEEL, GridSettings, QuadraticGap, backend, combined_modulus, solve_grid  # noqa: E402
-from tcontact.halfspace import transforms  # noqa: E402
 
 ALWAYS, NEVER = 1 << 62, 0
 
 
 def small_patch():
     """The gap, E* [Pa], load [N] and settings of bench_small.py's y = 3 mm, 10 kN case (first patch)."""
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    sys.path.insert(0, str(HERE))
     from bench_small import study_mapping
 
     from tcontact.geometry import wheelset
@@ -71,6 +80,52 @@ def small_patch():
     search = wheelset.wheel_search(wheel, rail, Installation(), wheelset.side_position(wheelset.SIDES[0], position))
     patch = wheel_rail_patches(search, 10e3, case.e_star)[0]
     return patch.gap, case.e_star, 10e3, case.grid.settings()
+
+
+CHILD = r"""
+import json, statistics, sys, time
+import numpy as np
+sys.path.insert(0, sys.argv[3])
+import bench_serial
+import tcontact
+from tcontact.normal.grid import solve_grid, warm_up
+warm_up()
+gap, e_star, load, settings = bench_serial.small_patch()
+res = solve_grid(gap, e_star, load=load, settings=settings)
+times, c0 = [], time.process_time()
+for _ in range(int(sys.argv[1])):
+    t0 = time.perf_counter()
+    res = solve_grid(gap, e_star, load=load, settings=settings)
+    times.append(time.perf_counter() - t0)
+cpu = (time.process_time() - c0) / len(times)
+np.save(sys.argv[2], res.pressure.pressure)
+print(json.dumps({"best_ms": min(times) * 1e3, "median_ms": statistics.median(times) * 1e3,
+                  "mean_ms": sum(times) / len(times) * 1e3, "cpu_ms": cpu * 1e3, "src": tcontact.__file__}))
+"""
+
+
+def before_after(src: str) -> dict:
+    """The small patch in fresh processes of this tree and of ``src``, alternating (see the module doc)."""
+    from bench_floor import link_package_dirs
+
+    base = Path(src).resolve()
+    link_package_dirs(base)
+    here = HERE.parent
+    env = dict(os.environ, TI_CPU_MAX_NUM_THREADS=str(ARGS.threads))
+    runs = {"this": [], "baseline": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(ARGS.repeat):
+            for name, root in (("this", here), ("baseline", base)):
+                child_env = dict(env, PYTHONPATH=str(root)) if name == "baseline" else env
+                out = subprocess.run([sys.executable, "-c", CHILD, str(ARGS.calls), f"{tmp}/{name}.npy", str(HERE)],
+                                     capture_output=True, text=True, env=child_env, cwd=root, check=True)
+                record = json.loads(out.stdout.strip().splitlines()[-1])
+                if not Path(record["src"]).resolve().is_relative_to(root):
+                    raise SystemExit(f"the {name} run imported {record['src']}, not from {root}")
+                runs[name].append(record)
+        p, q = np.load(f"{tmp}/this.npy"), np.load(f"{tmp}/baseline.npy")
+    best = {name: min(r, key=lambda rec: rec["best_ms"]) for name, r in runs.items()}
+    return {"rounds": runs, "best": best, "max_dp": float(np.abs(p - q).max() / q.max())}
 
 
 def normal_solve(gap, e_star, load, settings):
@@ -143,11 +198,23 @@ def header(a: str, b: str) -> None:
 
 
 def main() -> int:
+    ARGS.__dict__.update(vars(parse()))
+    os.environ["TI_CPU_MAX_NUM_THREADS"] = str(ARGS.threads)  # read by ti.init
+    os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
     backend.ensure_initialized("cpu")
     e_star = combined_modulus(STEEL, STEEL)
     threshold = backend.SERIAL_BELOW_CELLS
     records = {"threads": ARGS.threads, "load_average": os.getloadavg(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     print(f"{records['date']}, Taichi CPU threads {ARGS.threads}, load average {records['load_average'][0]:.2f}")
+    if ARGS.baseline_src:
+        r = before_after(ARGS.baseline_src)
+        records["before_after"] = r
+        print(f"before/after, small patch, {ARGS.calls} solves a process, best of {ARGS.repeat} rounds")
+        print("| tree | best [ms] | median [ms] | mean [ms] | CPU [ms] |\n|---|---|---|---|---|")
+        for name, rec in r["best"].items():
+            print(f"| {name} | {rec['best_ms']:.1f} | {rec['median_ms']:.1f} | {rec['mean_ms']:.1f} | {rec['cpu_ms']:.1f} |")
+        ratios = [b["cpu_ms"] / t["cpu_ms"] for t, b in zip(r["rounds"]["this"], r["rounds"]["baseline"])]
+        print(f"CPU baseline/this per round: {', '.join(f'{x:.2f}×' for x in ratios)}; max |Δp|/p_max {r['max_dp']:.1e}\n")
     header("parallel", "serial")
     small = small_patch()
     r = alternate(lambda: normal_solve(*small), loop_modes(), max(10, 10 * ARGS.repeat))
