@@ -20,6 +20,9 @@ a fresh process of this tree (its default loop policy) and of the tree DIR (e.g.
 commit, ``git archive main | tar -x -C DIR``; run as bench_floor.py runs its baseline), the
 two alternating for ``--repeat`` rounds, each process with ``--threads`` Taichi threads;
 best, median and mean wall time and CPU time per solve of the best round, and max |Δp|/p_max.
+With ``--passes`` (e.g. 771x1024,1543x2048) last: single launches of two solver kernels
+(``update_pressure``, ``step_dots_from_padded``) on random fields of those (ny, nx) shapes, both
+modes alternating call by call, best of 5 (20 below 10^6 cells) [ms].
 4. Kalker's exact tangential solve (Newton, nested start) on a Hertz patch (a/b ≈ 1.5,
    100 kN, creepages ξ = 1e-3, η = 5e-4, φ = 2 1/m, μ = 0.3: partial slip with spin) at
    ``--tangential`` cells per semi-axis, both loop modes alternating.
@@ -55,6 +58,7 @@ def parse() -> argparse.Namespace:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--workers-at", default="1024", help="sizes N at which to compare FFT workers 1 and 2")
     ap.add_argument("--tangential", default="8,16,32", help="cells per semi-axis of the tangential solves")
+    ap.add_argument("--passes", default="", help="(ny)x(nx) shapes of the single-kernel timings")
     ap.add_argument("--baseline-src", help="source tree to compare the small patch with (before/after)")
     ap.add_argument("--calls", type=int, default=50, help="solves per process of the before/after comparison")
     ap.add_argument("--json", help="write the records here")
@@ -126,6 +130,32 @@ def before_after(src: str) -> dict:
         p, q = np.load(f"{tmp}/this.npy"), np.load(f"{tmp}/baseline.npy")
     best = {name: min(r, key=lambda rec: rec["best_ms"]) for name, r in runs.items()}
     return {"rounds": runs, "best": best, "max_dp": float(np.abs(p - q).max() / q.max())}
+
+
+def single_passes(ny: int, nx: int) -> dict:
+    """Best time [ms] of one launch of two solver kernels on (ny, nx) fields, per loop mode."""
+    from tcontact.kernels import projection
+
+    rng = np.random.default_rng(0)
+    p, p_old, g, t, r, delta = (rng.random((ny, nx)) for _ in range(6))
+    padded = rng.random((ny, transforms.padded_shape(ny, nx)[1]))
+    partial = np.zeros((ny, 4))
+    kernels = {
+        "update_pressure": lambda serial: projection.update_pressure(p, p_old, g, t, 0.1, delta, partial, serial),
+        "step_dots_from_padded": lambda serial: projection.step_dots_from_padded(padded, 0.5, r, t, g, p, partial,
+                                                                                 serial),
+    }
+    out = {}
+    for name, kernel in kernels.items():
+        times = {False: [], True: []}
+        kernel(False), kernel(True)  # compile
+        for _ in range(20 if ny * nx < 10**6 else 5):
+            for serial in (False, True):
+                t0 = time.perf_counter()
+                kernel(serial)
+                times[serial].append(time.perf_counter() - t0)
+        out[name] = {"parallel_ms": min(times[False]) * 1e3, "serial_ms": min(times[True]) * 1e3}
+    return out
 
 
 def normal_solve(gap, e_star, load, settings):
@@ -253,6 +283,12 @@ def main() -> int:
         records["tangential"][n] = r
         print_row(f"{n} cells per semi-axis", r, "parallel", "serial")
     backend.SERIAL_BELOW_CELLS = threshold
+    records["passes"] = {}
+    for shape in (s for s in ARGS.passes.split(",") if s):
+        ny, nx = (int(v) for v in shape.split("x"))
+        records["passes"][shape] = r = single_passes(ny, nx)
+        print(f"{ny}×{nx}: " + "; ".join(f"{k} parallel {v['parallel_ms']:.2f} ms, serial {v['serial_ms']:.2f} ms"
+                                         for k, v in r.items()), flush=True)
     if ARGS.json:
         with open(ARGS.json, "w") as fh:
             json.dump(records, fh, indent=1)
