@@ -1,31 +1,33 @@
 """Serialized against parallel Taichi kernel loops on the CPU (issue 17), full solves side by side.
 
     .venv/bin/python benchmarks/bench_serial.py [--threads 2] [--sizes 64,128,256,512,1024]
-        [--repeat 3] [--workers-at 1024] [--json out/bench_serial.json]
+        [--repeat 3] [--workers-at 1024] [--tangential 8,16,32] [--baseline-src DIR [--calls 50]]
+        [--passes 771x1024,1543x2048] [--json out/bench_serial.json]
 
-In one process, with ``--threads`` Taichi CPU threads (``TI_CPU_MAX_NUM_THREADS``; the study
-pool's workers run with 1):
+Every part runs with ``--threads`` Taichi CPU threads (``TI_CPU_MAX_NUM_THREADS``; the study
+pool's workers run with 1). In this order:
+0. With ``--baseline-src DIR``, before/after: the small patch of 1. solved ``--calls`` times in
+   a fresh process of this tree (its default loop policy) and of the tree DIR (e.g. the
+   previous commit, ``git archive main | tar -x -C DIR``; its kernels/ and viz/ linked into its
+   tcontact/ as bench_floor.py does), the two alternating for ``--repeat`` rounds; best,
+   median and mean wall time and CPU time per solve of the best round, and max |Δp|/p_max.
+In one process:
 1. the small S1002/60E1 patch of ``bench_small.py`` (y = 3 mm, 10 kN, 0.2 mm cells: the first
    patch of the first wheel, its grid solve with load control), and
 2. Hertz 460/300 at 100 kN with N cells along the longer side (``GridSettings(cells=N)``,
    automatic multilevel start, tolerance 1e-8, as bench_floor.py),
-each solved with every kernel loop parallel (``backend.SERIAL_BELOW_CELLS = 0``) and every
-loop serial (``SERIAL_BELOW_CELLS`` above any grid), the two modes alternating solve by
-solve; the best wall time of ``--repeat`` (more for the small patch) and its process (CPU)
-time, the ratio parallel/serial, and max |Δp| / p_max between the two modes' pressures.
+   each solved with every kernel loop parallel (``backend.SERIAL_BELOW_CELLS = 0``) and every
+   loop serial (``SERIAL_BELOW_CELLS`` above any grid), the two modes alternating solve by
+   solve; best and median wall time of ``--repeat`` (more for the small patch) and the process
+   (CPU) time of the best, the ratios parallel/serial, and max |Δp| / p_max between the modes.
 3. At the sizes of ``--workers-at``, serial kernels, scipy.fft with 1 and with 2 workers
    (``transforms.THREADED_FROM`` moved above and below the padded grid), alternating.
-With ``--baseline-src DIR`` first, before/after: the small patch of 1. solved ``--calls`` times in
-a fresh process of this tree (its default loop policy) and of the tree DIR (e.g. the previous
-commit, ``git archive main | tar -x -C DIR``; run as bench_floor.py runs its baseline), the
-two alternating for ``--repeat`` rounds, each process with ``--threads`` Taichi threads;
-best, median and mean wall time and CPU time per solve of the best round, and max |Δp|/p_max.
-With ``--passes`` (e.g. 771x1024,1543x2048) last: single launches of two solver kernels
-(``update_pressure``, ``step_dots_from_padded``) on random fields of those (ny, nx) shapes, both
-modes alternating call by call, best of 5 (20 below 10^6 cells) [ms].
 4. Kalker's exact tangential solve (Newton, nested start) on a Hertz patch (a/b ≈ 1.5,
    100 kN, creepages ξ = 1e-3, η = 5e-4, φ = 2 1/m, μ = 0.3: partial slip with spin) at
    ``--tangential`` cells per semi-axis, both loop modes alternating.
+5. With ``--passes``: single launches of two solver kernels (``update_pressure``,
+   ``step_dots_from_padded``) on random fields of those (ny)x(nx) shapes, both modes
+   alternating call by call, best of 5 (20 below 10^6 cells) [ms].
 
 Kernels are compiled and kernel spectra cached by a first solve in each mode, outside the clock.
 """
