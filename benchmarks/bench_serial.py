@@ -78,7 +78,11 @@ def small_patch():
     from tcontact.geometry.gap import wheel_rail_patches
     from tcontact.geometry.installation import Installation
     from tcontact.sweep import study_from_mapping
-    from tcontact.sweep import wheel_rail as wr
+
+    try:
+        from tcontact.casework import wheel_rail as wr
+    except ImportError:  # a --baseline-src tree from before tcontact.casework (issue 17)
+        from tcontact.sweep import wheel_rail as wr
 
     case = [c for c in study_from_mapping(study_mapping([10])).cases() if abs(c.wheelset[0] - 3e-3) < 1e-12][0]
     position = wr.wheelset_position(case)
