@@ -62,10 +62,10 @@ def test_noisy_worn_pair_with_default_options(worn_files):
         assert len(got.patches) == len(ref.patches)  # no spurious contact points from the noise
         a, b = ref.results[0].summary, got.results[0].summary
         # Issue 12 asks 3 % in both. Over 12 noise seeds × these 9 shifts (benchmarks/
-        # worn_smoothing.py, the adaptive default) p_max came within −1.60 … +4.44 % and the
-        # area within −3.08 … +2.07 %; 11 of the 12 seeds' p_max within 3 %, the 12th +4.4 %
-        # at +4 mm from a false curvature jump in the rail's wear hollow (docs/geometry.md).
-        # This seed: p_max −1.07 … +0.36 %, area −2.04 … +0.24 %. Asserted: the 12-seed bounds.
+        # worn_smoothing.py, the adaptive default) p_max came within −1.98 … +4.18 % and the
+        # area within −3.00 … +2.03 %; 11 of the 12 seeds' p_max within 3 %, the 12th +4.2 %
+        # at +4 mm from a false curvature jump next to the rail's wear hollow (docs/geometry.md).
+        # This seed: p_max −1.12 … +0.17 %, area −1.85 … +0.19 %. Asserted: the 12-seed bounds.
         assert b.area == pytest.approx(a.area, rel=0.035)
         assert b.p_max == pytest.approx(a.p_max, rel=0.045)
         # Hertz on the noisy pair: flagged where its curvature is not trusted, and never far off.

@@ -289,8 +289,8 @@ _UNITS = LENGTH_UNITS
 #: adaptive length (0.5–3 mm along the profile, tcontact.geometry.smoothing; this value is
 #: only the weights' reference there), cleaner points (a tabulated exact shape) none. The
 #: smoothing keeps detected arc-joint curvature jumps. With 3 µm noise on 0.1 mm points of a
-#: worn S1002/60E1 pair the grid's p_max came within −1.60 … +4.44 % (11 of 12 seeds within
-#: 3 %) and the area within −3.08 … +2.07 % of the noise-free shapes over 12 seeds at
+#: worn S1002/60E1 pair the grid's p_max came within −1.98 … +4.18 % (11 of 12 seeds within
+#: 3 %) and the area within −3.00 … +2.03 % of the noise-free shapes over 12 seeds at
 #: −4 … +4 mm (benchmarks/worn_smoothing.py, docs/geometry.md); built-in profiles are never
 #: smoothed.
 DEFAULT_SMOOTHING = 1.0 * MM

@@ -48,7 +48,8 @@ h̄ the point spacing); the sum is least for L⁹ ∝ σ² h̄ / |r⁗|², taken
 
 with the kernel's constants set to 1 (0.8× and 1.25× this were measured and are worse on
 the worn pair, docs/geometry.md). r⁗ = (y⁗, z⁗) along s comes from a pilot smoothing
-over :data:`PILOT_LENGTH`, itself smoothed over the same length. A varying L is one
+over :data:`PILOT_LENGTH`, itself smoothed over the same length, and is taken as its
+largest value within ±:data:`REACH` (the smoothing's reach). A varying L is one
 smoothing spline with point weights wᵢ = (L₀/Lᵢ)⁴ and λ = L₀⁴/h̄: locally the penalty
 then balances the data term over Lᵢ.
 """
@@ -57,6 +58,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.interpolate import make_smoothing_spline
+from scipy.ndimage import maximum_filter1d
 
 from .curvature import arc_length
 
@@ -71,6 +73,8 @@ JUMP_THRESHOLD = 8.0
 ADAPTIVE_RANGE = (0.5 * MM, 3.0 * MM)
 #: Smoothing length [m] of the pilot estimate of r⁗ for the adaptive length.
 PILOT_LENGTH = 2.0 * MM
+#: Half width [m] of the running maximum of |r⁗| (the smoothing's reach at its typical 1 mm).
+REACH = 1.0 * MM
 #: A candidate's jump at W/2 and 3W/4 must agree with W's within this many standard errors.
 JUMP_CONSISTENCY = 3.0
 #: Width [m] of each joint's basis function ½ t|t| exp(−(t/a)²): several smoothing lengths,
@@ -194,7 +198,12 @@ def adaptive_lengths(s_mm: np.ndarray, coordinates, noise: float) -> np.ndarray:
     # r⁗ as the second difference of the pilot's r'', then smoothed like the pilot.
     d2 = [make_smoothing_spline(s_mm, v, lam=lam)(s_mm, 2) for v in coordinates]
     d4 = np.hypot(*[np.gradient(np.gradient(v, s_mm), s_mm) for v in d2])
-    d4 = np.maximum(np.abs(make_smoothing_spline(s_mm, d4, lam=lam)(s_mm)), 1e-12)
+    d4 = np.abs(make_smoothing_spline(s_mm, d4, lam=lam)(s_mm))
+    # The smoothing at a point reaches ±L, so its bias follows the largest |r⁗| within
+    # reach, not the value at the point: at a wear hollow's edge r⁗ jumps (a cos⁴ dent is
+    # C² but not C⁴ there), and the pilot's own smoothing halves that jump.
+    reach = 2 * int(round(REACH / MM / h)) + 1
+    d4 = np.maximum(maximum_filter1d(d4, size=reach, mode="nearest"), 1e-12)
     sigma = max(float(noise), NOISE_FLOOR) / MM
     lo, hi = ADAPTIVE_RANGE
     return np.clip((sigma**2 * h / d4**2) ** (1.0 / 9.0) * MM, lo, hi)
