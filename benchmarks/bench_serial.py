@@ -139,13 +139,13 @@ def single_passes(ny: int, nx: int) -> dict:
     from tcontact.kernels import projection
 
     rng = np.random.default_rng(0)
-    p, p_old, g, t, r, delta = (rng.random((ny, nx)) for _ in range(6))
+    fields = rng.random((projection.N_FIELDS, ny, nx))
+    delta = rng.random((ny, nx))
     padded = rng.random((ny, transforms.padded_shape(ny, nx)[1]))
     partial = np.zeros((ny, 4))
     kernels = {
-        "update_pressure": lambda serial: projection.update_pressure(p, p_old, g, t, 0.1, delta, partial, serial),
-        "step_dots_from_padded": lambda serial: projection.step_dots_from_padded(padded, 0.5, r, t, g, p, partial,
-                                                                                 serial),
+        "update_pressure": lambda serial: projection.update_pressure(fields, 0.1, delta, partial, serial),
+        "step_dots_from_padded": lambda serial: projection.step_dots_from_padded(padded, 0.5, fields, partial, serial),
     }
     out = {}
     for name, kernel in kernels.items():

@@ -225,41 +225,44 @@ def warm_starts(loads_kn: list[float]) -> dict:
 
 
 def launch_costs(ny: int, nx: int, calls: int = 300) -> dict:
-    """Median wall time [s] of one launch of a 4-ndarray and of an 8-ndarray solver kernel on an
-    (ny, nx) grid, with the outer loop serial and parallel (``launch_*_serial_s``,
-    ``launch_*_parallel_s``, alternating call by call), in the mode the solver picks there
-    (``launch_4_args_s``, ``launch_8_args_s``: :func:`tcontact.backend.serial_loops_for`), and of
-    the same 4-array update in numpy (what a launch costs beyond its arithmetic on a small grid)."""
+    """Median wall time [s] of one launch of two solver kernels on an (ny, nx) grid:
+    ``update_direction`` (2 ndarray arguments: the stacked fields and the transform's input, one
+    scalar) and ``rescale_and_change`` (3 ndarrays, 5 scalars), with the outer loop serial and
+    parallel (``launch_<kernel>_serial_s``, ``launch_<kernel>_parallel_s``, alternating call by
+    call), in the mode the solver picks there (``launch_<kernel>_s``:
+    :func:`tcontact.backend.serial_loops_for`), and of the update of ``update_direction`` in numpy
+    (``numpy_update_direction_s``: what a launch costs beyond its arithmetic on a small grid)."""
     import numpy as np
     from tcontact.kernels import projection
 
     from tcontact import backend
 
     rng = np.random.default_rng(0)
-    p, p_old, g, t, u, r, h, copy = (rng.random((ny, nx)) for _ in range(8))
+    fields = rng.random((projection.N_FIELDS, ny, nx))
+    p, g, t, copy = (rng.random((ny, nx)) for _ in range(4))
     partial = np.zeros((ny, 4))
     kernels = {
-        "4": lambda serial: projection.update_direction(g, p, t, 0.5, copy, serial),
-        "8": lambda serial: projection.rescale_and_change(p, p_old, 1.0, u, r, 0.1, 1, copy, 0.0, h, g, 0.0,
-                                                          partial, serial),
+        "update_direction": lambda serial: projection.update_direction(fields, 0.5, copy, serial),
+        "rescale_and_change": lambda serial: projection.rescale_and_change(fields, 1.0, 0.1, 1, copy, 0.0, 0.0,
+                                                                           partial, serial),
     }
     times: dict[str, list[float]] = {}
     for _ in range(calls):
-        for args, kernel in kernels.items():
+        for name, kernel in kernels.items():
             for mode in ("serial", "parallel"):
                 start = time.perf_counter()
                 kernel(mode == "serial")
-                times.setdefault(f"launch_{args}_args_{mode}_s", []).append(time.perf_counter() - start)
+                times.setdefault(f"launch_{name}_{mode}_s", []).append(time.perf_counter() - start)
     out = {key: statistics.median(values[1:]) for key, values in times.items()}  # the first compiles
     chosen = "serial" if backend.serial_loops_for(ny * nx) else "parallel"
-    for args in kernels:
-        out[f"launch_{args}_args_s"] = out[f"launch_{args}_args_{chosen}_s"]
+    for name in kernels:
+        out[f"launch_{name}_s"] = out[f"launch_{name}_{chosen}_s"]
     numpy_times = []
     for _ in range(calls):
         start = time.perf_counter()
         np.copyto(t, np.where(p > 0.0, g + 0.5 * t, 0.0))
         numpy_times.append(time.perf_counter() - start)
-    out["numpy_4_args_s"] = statistics.median(numpy_times)
+    out["numpy_update_direction_s"] = statistics.median(numpy_times)
     return out
 
 
@@ -334,8 +337,9 @@ def main() -> int:
           f"patch gaps {1e3 * part['gaps_wall_s']:.0f} ms (both wheels), kernel spectrum "
           f"{1e3 * part['spectrum_wall_s']:.1f} ms")
     print(f"  one kernel launch on the {part['cold_patches'][0][1]} × {part['cold_patches'][0][2]} grid: "
-          f"{1e6 * part['launch_4_args_s']:.0f} µs (4 arguments), {1e6 * part['launch_8_args_s']:.0f} µs (8); "
-          f"the 4-argument update in numpy {1e6 * part['numpy_4_args_s']:.0f} µs")
+          f"update_direction {1e6 * part['launch_update_direction_s']:.0f} µs, rescale_and_change "
+          f"{1e6 * part['launch_rescale_and_change_s']:.0f} µs; update_direction's update in numpy "
+          f"{1e6 * part['numpy_update_direction_s']:.0f} µs")
     for label in ("cold", "load_step"):
         print(f"  {label:>9}: case {1e3 * part[f'{label}_case_wall_s']:.0f} ms wall "
               f"({1e3 * part[f'{label}_case_cpu_s']:.0f} ms CPU), of which grid solves "

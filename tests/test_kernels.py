@@ -1,7 +1,10 @@
 """Every Taichi kernel against its numpy twin on small random arrays (odd and even shapes).
 
 Each kernel runs in both loop modes (``serial``: Taichi's parallel for and the serialized
-loop that :func:`tcontact.backend.serial_loops` picks for small grids on the CPU).
+loop that :func:`tcontact.backend.serial_loops` picks for small grids on the CPU). The solver
+kernels take the stacked fields (N_FIELDS, ny, nx); each test fills only the slots the kernel
+reads and leaves NaN in every other, so a kernel that reads a wrong slot returns NaN and one
+that writes a wrong slot is caught by :func:`check_untouched`.
 """
 
 import numpy as np
@@ -13,6 +16,11 @@ from tcontact.kernels.convolution import crop_from_padded, love_kernel_wrapped
 from tcontact.halfspace.transforms import padded_shape
 
 SHAPES = [(5, 7), (8, 8), (1, 13)]
+#: The fields of the fixture by the stacked slot they go into.
+SLOT = {
+    "p": projection.P, "p_old": projection.P_OLD, "h": projection.UNDEFORMED_GAP, "u": projection.DISPLACEMENT,
+    "g": projection.GAP, "t": projection.DIRECTION, "r": projection.K_DIRECTION,
+}
 
 
 @pytest.fixture(params=SHAPES, ids=lambda s: f"{s[0]}x{s[1]}")
@@ -26,6 +34,7 @@ def fields(request, taichi_cpu):
         "g": rng.normal(size=shape),
         "t": rng.normal(size=shape),
         "r": rng.normal(size=shape),
+        "p_old": rng.random(shape),
     }
 
 
@@ -38,41 +47,64 @@ def partial_for(shape):
     return np.full((shape[0], 4), np.nan)
 
 
+def stacked(f, *names):
+    """A (N_FIELDS, ny, nx) stack holding the fixture's fields ``names`` in their slots, NaN in every other."""
+    out = np.full((projection.N_FIELDS, *f["p"].shape), np.nan)
+    assert len(set(SLOT.values())) == projection.N_FIELDS == len(SLOT)  # every slot named once
+    for name in names:
+        out[SLOT[name]] = f[name]
+    return out
+
+
+def check_untouched(stack, f, read, written):
+    """Slots only read still hold the fixture's values; slots neither read nor written are still NaN."""
+    for name, slot in SLOT.items():
+        if name in written:
+            continue
+        if name in read:
+            np.testing.assert_array_equal(stack[slot], f[name], err_msg=f"slot {name} changed")
+        else:
+            assert np.isnan(stack[slot]).all(), f"slot {name} was written"
+
+
 def test_shift_and_norm(fields, serial):
     f = fields
-    g = f["g"].copy()
-    part = partial_for(g.shape)
-    projection.shift_and_norm(g, f["p"], 0.3, part, serial)
+    stack = stacked(f, "g", "p")
+    part = partial_for(f["g"].shape)
+    projection.shift_and_norm(stack, 0.3, part, serial)
     g_ref, sums = twin.shift_and_norm(f["g"], f["p"], 0.3)
-    np.testing.assert_allclose(g, g_ref, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.GAP], g_ref, atol=1e-15)
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13, atol=1e-14)
+    check_untouched(stack, f, read={"p"}, written={"g"})
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_update_direction(fields, dtype, serial):
     f = fields
-    t = f["t"].copy()
-    copy = np.full(t.shape, np.nan, dtype=dtype)
-    projection.update_direction(f["g"], f["p"], t, 0.7, copy, serial)
+    stack = stacked(f, "g", "p", "t")
+    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
+    projection.update_direction(stack, 0.7, copy, serial)
     ref = twin.update_direction(f["g"], f["p"], f["t"], 0.7)
-    np.testing.assert_allclose(t, ref, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.DIRECTION], ref, atol=1e-15)
     np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
+    check_untouched(stack, f, read={"g", "p"}, written={"t"})
 
 
 def test_update_pressure(fields, serial):
     f = fields
-    p = f["p"].copy()
-    p_old = np.empty_like(p)
-    delta = np.full(p.shape, np.nan)
-    part = partial_for(p.shape)
-    projection.update_pressure(p, p_old, f["g"], f["t"], 0.4, delta, part, serial)
+    stack = stacked(f, "p", "g", "t")
+    delta = np.full(f["p"].shape, np.nan)
+    part = partial_for(f["p"].shape)
+    projection.update_pressure(stack, 0.4, delta, part, serial)
     new, old, delta_ref, sums = twin.update_pressure(f["p"], f["g"], f["t"], 0.4)
+    p = stack[projection.P]
     np.testing.assert_allclose(p, new, atol=1e-15)
-    np.testing.assert_array_equal(p_old, old)
+    np.testing.assert_array_equal(stack[projection.P_OLD], old)
     np.testing.assert_allclose(delta, delta_ref, atol=1e-15)
     assert np.count_nonzero(delta) == sums[1] + sums[3]  # only clipped and re-entered points depart
     np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-13)
     assert (p >= 0).all()
+    check_untouched(stack, f, read={"g", "t"}, written={"p", "p_old"})
 
 
 def test_crop_from_padded(taichi_cpu, serial):
@@ -117,38 +149,41 @@ def padded_of(field, extra, dtype=np.float64, seed=5):
 def test_gap_from_padded(fields, dtype, serial):
     f = fields
     padded = padded_of(f["u"], 4, dtype)
-    u, g = np.empty_like(f["u"]), np.empty_like(f["u"])
-    part = partial_for(g.shape)
-    projection.gap_from_padded(padded, 1.5, f["h"], f["p"], u, g, 0.25, part, serial)
+    stack = stacked(f, "h", "p")
+    part = partial_for(f["p"].shape)
+    projection.gap_from_padded(padded, 1.5, stack, 0.25, part, serial)
     u_ref, g_ref, sums = twin.gap_from_padded(padded.astype(np.float64), 1.5, f["h"], f["p"], 0.25)
-    np.testing.assert_allclose(u, u_ref, rtol=1e-15, atol=1e-15)
-    np.testing.assert_allclose(g, g_ref, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13)
+    check_untouched(stack, f, read={"h", "p"}, written={"u", "g"})
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_shift_norm_mask(fields, dtype, serial):
     f = fields
-    g = f["g"].copy()
-    out = np.full(g.shape, np.nan, dtype=dtype)
-    part = partial_for(g.shape)
-    projection.shift_norm_mask(g, f["p"], 0.3, out, part, serial)
+    stack = stacked(f, "g", "p")
+    out = np.full(f["g"].shape, np.nan, dtype=dtype)
+    part = partial_for(f["g"].shape)
+    projection.shift_norm_mask(stack, 0.3, out, part, serial)
     g_ref, out_ref, sums = twin.shift_norm_mask(f["g"], f["p"], 0.3)
-    np.testing.assert_allclose(g, g_ref, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.GAP], g_ref, atol=1e-15)
     # float32 output: the rounding of float64 to float32, no more.
     np.testing.assert_allclose(out, out_ref, rtol=np.finfo(dtype).eps, atol=0)
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13, atol=1e-14)
+    check_untouched(stack, f, read={"p"}, written={"g"})
 
 
 def test_step_dots_from_padded(fields, serial):
     f = fields
     padded = padded_of(f["r"], 3)
-    r = np.empty_like(f["r"])
-    part = partial_for(r.shape)
-    projection.step_dots_from_padded(padded, 0.5, r, f["t"], f["g"], f["p"], part, serial)
+    stack = stacked(f, "t", "g", "p")
+    part = partial_for(f["r"].shape)
+    projection.step_dots_from_padded(padded, 0.5, stack, part, serial)
     r_ref, sums = twin.step_dots_from_padded(padded, 0.5, f["t"], f["g"], f["p"])
-    np.testing.assert_allclose(r, r_ref, rtol=1e-15)
+    np.testing.assert_allclose(stack[projection.K_DIRECTION], r_ref, rtol=1e-15)
     np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-12, atol=1e-14)
+    check_untouched(stack, f, read={"t", "g", "p"}, written={"r"})
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
@@ -156,7 +191,8 @@ def test_contact_sums_from_padded(fields, dtype, serial):
     f = fields
     padded = padded_of(f["r"], 5, dtype)
     part = partial_for(f["r"].shape)
-    projection.contact_sums_from_padded(padded, 2.0, f["p"], f["g"], part, serial)
+    stack = stacked(f, "p", "g")  # the solver passes these two as (ny, nx) views of its stack
+    projection.contact_sums_from_padded(padded, 2.0, stack[projection.P], stack[projection.GAP], part, serial)
     sums = twin.contact_sums_from_padded(padded.astype(np.float64), 2.0, f["p"], f["g"])
     np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-12, atol=1e-14)
 
@@ -165,29 +201,32 @@ def test_contact_sums_from_padded(fields, dtype, serial):
 def test_direction_from_padded(fields, dtype, serial):
     f = fields
     padded = padded_of(f["r"], 5, dtype)
-    t = f["t"].copy()
-    copy = np.full(t.shape, np.nan, dtype=dtype)
-    projection.direction_from_padded(padded, 2.0, 0.2, f["p"], t, 0.7, copy, serial)
+    stack = stacked(f, "p", "t")
+    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
+    projection.direction_from_padded(padded, 2.0, 0.2, stack, 0.7, copy, serial)
     ref = twin.direction_from_padded(padded.astype(np.float64), 2.0, 0.2, f["p"], f["t"], 0.7)
-    np.testing.assert_allclose(t, ref, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.DIRECTION], ref, rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
+    check_untouched(stack, f, read={"p"}, written={"t"})
 
 
 @pytest.mark.parametrize("move_u", [0, 1, 2])
 def test_rescale_and_change(fields, move_u, serial):
     f = fields
-    p, u, g = f["p"].copy(), f["u"].copy(), np.full(f["u"].shape, np.nan)
+    read = {"p_old", "u", "r", "h"} if move_u else {"p_old"}  # with move_u = 0 only p and p_old are read
+    stack = stacked(f, "p", *read)
     correction = padded_of(f["t"], 3, np.float32)
-    part = partial_for(p.shape)
-    projection.rescale_and_change(p, f["h"], 1.5, u, f["r"], 0.3, move_u, correction, 0.5, f["g"], g, 0.25, part, serial)
+    part = partial_for(f["p"].shape)
+    projection.rescale_and_change(stack, 1.5, 0.3, move_u, correction, 0.5, 0.25, part, serial)
     q, u_ref, g_ref, sums = twin.rescale_and_change(
-        f["p"], f["h"], 1.5, f["u"], f["r"], 0.3, move_u, correction.astype(np.float64), 0.5, f["g"], 0.25
+        f["p"], f["p_old"], 1.5, f["u"], f["r"], 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25
     )
-    np.testing.assert_allclose(p, q, atol=1e-15)
-    np.testing.assert_allclose(u, u_ref, rtol=1e-14, atol=1e-15)
-    if move_u:
-        np.testing.assert_allclose(g, g_ref, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.P], q, atol=1e-15)
     np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-13, atol=1e-14)
+    if move_u:
+        np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-14, atol=1e-15)
+        np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-14, atol=1e-15)
+    check_untouched(stack, f, read=read - {"u"}, written={"p", "u", "g"} if move_u else {"p"})
 
 
 def test_crop_from_padded_reads_float32(taichi_cpu, serial):

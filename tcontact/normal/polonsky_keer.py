@@ -19,7 +19,9 @@ start, every ``REFRESH_EVERY`` iterations and at the end, so the gap, the residu
 sum are float64 and the fixed point is that of the float64 operator. Two pairs per iteration
 is the floor of preconditioned CG with this projection: the contact-set mask between K⁻¹ and
 K keeps the two products from sharing a transform. Fields are float64 arrays of shape
-(ny, nx) indexed [iy, ix]; h and u in m, p in Pa.
+(ny, nx) indexed [iy, ix]; h and u in m, p in Pa. The state keeps them as views of one stacked
+array (``projection.N_FIELDS``, ny, nx), so that each kernel launch takes one array for all of
+them (fewer launch arguments: less of Taichi's per-argument cost, which dominates small grids).
 """
 
 from __future__ import annotations
@@ -95,16 +97,22 @@ class ConstrainedCG:
         precondition: bool = True, search_dtype: type = np.float64, p_init: np.ndarray | None = None,
     ):
         shape = h.shape
-        self.h, self.conv, self.cell_area = h, conv, cell_area
+        self.conv, self.cell_area = conv, cell_area
         self.load, self.approach, self.tol = load, approach, tol
         self.load_control = load is not None
         self.precondition = precondition
-        self.p = initial_pressure(h, cell_area, e_star, load, approach, p_init)
-        self.p_old = np.empty(shape)
-        self.g = np.empty(shape)
-        self.t = np.zeros(shape)
-        self.u = np.empty(shape)
-        self.r = np.empty(shape)
+        #: Every float64 field, (N_FIELDS, ny, nx), slots named in ``projection``; the names
+        #: below are C-contiguous (ny, nx) views of it.
+        self.fields = np.zeros((projection.N_FIELDS, *shape))
+        self.p = self.fields[projection.P]
+        self.p_old = self.fields[projection.P_OLD]
+        self.h = self.fields[projection.UNDEFORMED_GAP]
+        self.u = self.fields[projection.DISPLACEMENT]
+        self.g = self.fields[projection.GAP]
+        self.t = self.fields[projection.DIRECTION]
+        self.r = self.fields[projection.K_DIRECTION]
+        self.h[...] = h
+        self.p[...] = initial_pressure(h, cell_area, e_star, load, approach, p_init)
         # The one input buffer of the search transforms, in their precision: the masked gap,
         # then the direction t, then the departure δ of the projection (see step).
         self.work = np.empty(shape, dtype=search_dtype)
@@ -130,9 +138,7 @@ class ConstrainedCG:
         """Centre g = K p + h − offset on the contact set (load control); (n_contact, Σ_c g) or None."""
         if self.gap_sums is None:
             padded = self.conv.padded_product(self.p)
-            projection.gap_from_padded(
-                padded, self.conv.scale, self.h, self.p, self.u, self.g, self.offset, self.partial, self.serial
-            )
+            projection.gap_from_padded(padded, self.conv.scale, self.fields, self.offset, self.partial, self.serial)
             self.since_refresh = 0
             sum_g, n_contact = self.partial[:, :2].sum(axis=0)
         else:
@@ -141,9 +147,9 @@ class ConstrainedCG:
             return None
         shift = sum_g / n_contact if self.load_control else 0.0
         if self.precondition:
-            projection.shift_norm_mask(self.g, self.p, shift, self.work, self.partial, self.serial)
+            projection.shift_norm_mask(self.fields, shift, self.work, self.partial, self.serial)
         else:
-            projection.shift_and_norm(self.g, self.p, shift, self.partial, self.serial)
+            projection.shift_and_norm(self.fields, shift, self.partial, self.serial)
         return n_contact, self.partial[:, 1].sum()
 
     def _direction(self, n_contact: float, sum_g: float) -> float:
@@ -162,16 +168,16 @@ class ConstrainedCG:
             z_shift = sum_z / n_contact if self.load_control else 0.0
             g_norm = sum_zg - z_shift * sum_g
             beta = g_norm / self.g_old if self.conjugate else 0.0
-            projection.direction_from_padded(padded, scale, z_shift, self.p, self.t, beta, self.work, self.serial)
+            projection.direction_from_padded(padded, scale, z_shift, self.fields, beta, self.work, self.serial)
         else:
             beta = g_norm / self.g_old if self.conjugate else 0.0
-            projection.update_direction(self.g, self.p, self.t, beta, self.work, self.serial)
+            projection.update_direction(self.fields, beta, self.work, self.serial)
         self.g_old = g_norm
         return g_norm
 
     def _update_pressure(self, tau: float) -> tuple[float, float] | None:
         """Step, project, re-enter, rescale, move u; return (force error, change) or None if the force vanished."""
-        projection.update_pressure(self.p, self.p_old, self.g, self.t, tau, self.work, self.partial, self.serial)
+        projection.update_pressure(self.fields, tau, self.work, self.partial, self.serial)
         sum_p, n_overlap, n_active, n_clipped = self.partial.sum(axis=0)
         force = sum_p * self.cell_area
         self.conjugate = n_overlap == 0.0
@@ -188,13 +194,14 @@ class ConstrainedCG:
         # search precision: δ is a small part of p); a full u = K p every REFRESH_EVERY
         # iterations bounds the round-off of the updates.
         self.since_refresh += 1
-        move_u, correction, weight = 0, self.r, 0.0
+        # ``correction`` is read only with move_u = 2; otherwise ``work`` (same dtype: one compiled instance) stands in.
+        move_u, correction, weight = 0, self.work, 0.0
         if self.since_refresh < REFRESH_EVERY:
             move_u = 1
             if n_overlap + n_clipped > 0.0:
                 move_u, correction, weight = 2, self.conv.padded_product(self.work), self.conv.scale
-        projection.rescale_and_change(self.p, self.p_old, scale, self.u, self.r, tau, move_u, correction, weight,
-                                      self.h, self.g, self.offset, self.partial, self.serial)
+        projection.rescale_and_change(self.fields, scale, tau, move_u, correction, weight, self.offset, self.partial,
+                                      self.serial)
         change, total, sum_g, n_contact = self.partial.sum(axis=0)
         self.gap_sums = (sum_g, n_contact) if move_u else None
         self.active_history.append(int(n_active))
@@ -209,9 +216,7 @@ class ConstrainedCG:
         n_contact, sum_g = contact
         g_norm = self._direction(n_contact, sum_g)
         padded = self.conv.padded_product(self.work)
-        projection.step_dots_from_padded(
-            padded, self.conv.scale, self.r, self.t, self.g, self.p, self.partial, self.serial
-        )
+        projection.step_dots_from_padded(padded, self.conv.scale, self.fields, self.partial, self.serial)
         sum_r, sum_rt, sum_t, sum_gt = self.partial.sum(axis=0)
         denominator = sum_rt - (sum_r / n_contact) * sum_t if self.load_control else sum_rt
         if not denominator > 0.0:
@@ -231,17 +236,16 @@ class ConstrainedCG:
     def outcome(self) -> Outcome:
         """Final deformed gap (ny, nx) [m] for the final pressure (u = K p in float64), and the record."""
         padded = self.conv.padded_product(self.p)
-        projection.gap_from_padded(
-            padded, self.conv.scale, self.h, self.p, self.u, self.g, 0.0, self.partial, self.serial
-        )
+        projection.gap_from_padded(padded, self.conv.scale, self.fields, 0.0, self.partial, self.serial)
         sum_g, n_contact = self.partial[:, :2].sum(axis=0)
         if self.load_control:
             final_approach = sum_g / n_contact if n_contact else math.nan
         else:
             final_approach = float(self.approach)
         self.g -= final_approach
+        # Copies, so that a kept result does not hold the whole stack of fields alive.
         return Outcome(
-            self.p, self.g, final_approach, self.iteration, self.residual, self.converged,
+            self.p.copy(), self.g.copy(), final_approach, self.iteration, self.residual, self.converged,
             self.residual_history, self.active_history, self.force_error_history,
         )
 
