@@ -187,14 +187,23 @@ _WARMED: set[str] = set()
 
 
 def warm_up() -> None:
-    """Compile (or load from the offline cache) every kernel once, so wall times exclude JIT."""
+    """Compile (or load from the offline cache) every kernel once, so wall times exclude JIT.
+
+    Both loop modes where the policy uses both (the CPU: serial below
+    :data:`tcontact.backend.SERIAL_BELOW_CELLS` cells, parallel above): a study worker warms
+    up in the thread that initialised Taichi and may then solve grids of any size.
+    """
     arch = backend.ensure_initialized()
     if arch in _WARMED:
         return
     conv = DCFFTConvolution(4, 4, 1.0, 1.0, 1.0)
     h = np.linspace(0.0, 1.0, 16).reshape(4, 4)
-    for dtype in (np.float64, np.float32):  # the preconditioner's kernels compile once per precision
-        solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, search_dtype=dtype)
+    # Each loop mode is its own compiled instance; a large grid's first solve would otherwise
+    # load the parallel ones in its clock (0.25 s at 512², measured), a small one the serial.
+    for serial in sorted({backend.serial_loops_for(1), backend.serial_loops_for(MAX_CELLS)}):
+        conv.serial = serial
+        for dtype in (np.float64, np.float32):  # the preconditioner's kernels compile once per precision
+            solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, search_dtype=dtype, serial=serial)
     _WARMED.add(arch)
 
 

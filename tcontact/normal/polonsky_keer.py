@@ -95,6 +95,7 @@ class ConstrainedCG:
         self, h: np.ndarray, conv: DCFFTConvolution, cell_area: float, e_star: float, *,
         load: float | None = None, approach: float | None = None, tol: float = 1e-8,
         precondition: bool = True, search_dtype: type = np.float64, p_init: np.ndarray | None = None,
+        serial: bool | None = None,
     ):
         shape = h.shape
         self.conv, self.cell_area = conv, cell_area
@@ -118,8 +119,9 @@ class ConstrainedCG:
         self.work = np.empty(shape, dtype=search_dtype)
         # Row partial sums (see kernels.projection); summed here in a fixed order.
         self.partial = np.zeros((shape[0], 4))
-        # Serial kernel loops where the parallel-for machinery costs more than the loop.
-        self.serial = backend.serial_loops_for(h.size)
+        # Serial kernel loops where the parallel-for machinery costs more than the loop
+        # (``serial`` None: the backend's policy for this size).
+        self.serial = backend.serial_loops_for(h.size) if serial is None else bool(serial)
         self.offset = 0.0 if self.load_control else float(approach)
         self.g_old = 1.0
         self.conjugate = False
@@ -254,17 +256,19 @@ def solve_constrained(
     h: np.ndarray, conv: DCFFTConvolution, cell_area: float, e_star: float, *,
     load: float | None = None, approach: float | None = None, tol: float = 1e-8, max_iter: int = 2000,
     callback: IterationCallback | None = None, precondition: bool = True, search_dtype: type = np.float64,
-    p_init: np.ndarray | None = None,
+    p_init: np.ndarray | None = None, serial: bool | None = None,
 ) -> Outcome:
     """Iterate :class:`ConstrainedCG` from gap h (ny, nx) [m] until converged, stalled or ``max_iter``.
 
     Exactly one of ``load`` [N] and ``approach`` [m]; ``cell_area`` [m²], ``e_star`` [Pa].
     ``search_dtype``: precision of the transforms that steer the search (np.float32 about
     halves their cost; u = K p, the residual and every sum stay float64; see :class:`ConstrainedCG`).
+    ``serial``: run the kernel loops serially (True) or in parallel (False); None: the
+    backend's policy for the grid size (:func:`tcontact.backend.serial_loops_for`).
     """
     state = ConstrainedCG(
         h, conv, cell_area, e_star, load=load, approach=approach, tol=tol, precondition=precondition,
-        search_dtype=search_dtype, p_init=p_init,
+        search_dtype=search_dtype, p_init=p_init, serial=serial,
     )
     while state.iteration < max_iter:
         done = state.step()
