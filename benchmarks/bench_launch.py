@@ -16,8 +16,8 @@ of it is Taichi's per-argument work in Python (the template key of each ndarray 
 - ``numpy_k``: the same k-field update in numpy (what the arithmetic costs without a launch).
 
 Every loop runs serially (``ti.loop_config(serialize=True)``), as the solver's kernels do on
-grids this small. The probe kernels are defined here, not in ``kernels/``: they only measure
-Taichi's launch path and are no part of the package.
+grids this small. The probe kernels are in ``kernels/launch_probes.py`` (Taichi kernels live in
+``kernels/`` only); no solver uses them.
 """
 
 import argparse
@@ -28,78 +28,7 @@ import sys
 import time
 
 import numpy as np
-import taichi as ti
-
-F2 = ti.types.ndarray(dtype=ti.f64, ndim=2)
-F3 = ti.types.ndarray(dtype=ti.f64, ndim=3)
-#: Slots of the stacked probe fields (compile-time constants inside the kernels).
-S0, S1, S2, S3, S4, S5, S6, S7 = range(8)
-
-
-@ti.kernel
-def separate_4(a: F2, b: F2, c: F2, d: F2):
-    ti.loop_config(serialize=True)
-    for iy in range(d.shape[0]):
-        for ix in range(d.shape[1]):
-            d[iy, ix] = a[iy, ix] + 0.5 * b[iy, ix] * c[iy, ix]
-
-
-@ti.kernel
-def stacked_4(s: F3):
-    ti.loop_config(serialize=True)
-    for iy in range(s.shape[1]):
-        for ix in range(s.shape[2]):
-            s[S3, iy, ix] = s[S0, iy, ix] + 0.5 * s[S1, iy, ix] * s[S2, iy, ix]
-
-
-@ti.kernel
-def separate_8(a: F2, b: F2, c: F2, d: F2, e: F2, f: F2, g: F2, h: F2):
-    ti.loop_config(serialize=True)
-    for iy in range(h.shape[0]):
-        for ix in range(h.shape[1]):
-            h[iy, ix] = a[iy, ix] + 0.5 * b[iy, ix] * c[iy, ix] + d[iy, ix] * e[iy, ix] - f[iy, ix] * g[iy, ix]
-
-
-@ti.kernel
-def stacked_8(s: F3):
-    ti.loop_config(serialize=True)
-    for iy in range(s.shape[1]):
-        for ix in range(s.shape[2]):
-            s[S7, iy, ix] = (s[S0, iy, ix] + 0.5 * s[S1, iy, ix] * s[S2, iy, ix] + s[S3, iy, ix] * s[S4, iy, ix]
-                             - s[S5, iy, ix] * s[S6, iy, ix])
-
-
-@ti.kernel
-def scalars_0(a: F2):
-    ti.loop_config(serialize=True)
-    for iy in range(a.shape[0]):
-        for ix in range(a.shape[1]):
-            a[iy, ix] = a[iy, ix] * 0.5
-
-
-@ti.kernel
-def scalars_4(a: F2, x0: ti.f64, x1: ti.f64, x2: ti.f64, x3: ti.f64):
-    ti.loop_config(serialize=True)
-    for iy in range(a.shape[0]):
-        for ix in range(a.shape[1]):
-            a[iy, ix] = a[iy, ix] * x0 + x1 - x2 * x3
-
-
-@ti.kernel
-def scalars_8(a: F2, x0: ti.f64, x1: ti.f64, x2: ti.f64, x3: ti.f64, x4: ti.f64, x5: ti.f64, x6: ti.f64,
-              x7: ti.f64):
-    ti.loop_config(serialize=True)
-    for iy in range(a.shape[0]):
-        for ix in range(a.shape[1]):
-            a[iy, ix] = (a[iy, ix] * x0 + x1 - x2 * x3) * x4 + x5 - x6 * x7
-
-
-@ti.kernel
-def with_template(a: F2, serial: ti.template()):
-    ti.loop_config(serialize=serial)
-    for iy in range(a.shape[0]):
-        for ix in range(a.shape[1]):
-            a[iy, ix] = a[iy, ix] * 0.5
+from tcontact.kernels import launch_probes as lp
 
 
 def numpy_update(fields: list[np.ndarray]) -> None:
@@ -126,15 +55,15 @@ def probes(ny: int, nx: int) -> dict:
     sep8 = [np.ascontiguousarray(a) for a in rng.random((8, ny, nx))]
     one = rng.random((ny, nx))
     return {
-        "separate_4": lambda: separate_4(*sep4),
-        "stacked_4": lambda: stacked_4(stack4),
-        "separate_8": lambda: separate_8(*sep8),
-        "stacked_8": lambda: stacked_8(stack8),
-        "scalars_0": lambda: scalars_0(one),
-        "scalars_4": lambda: scalars_4(one, 1.0, 0.5, 0.25, 2.0),
-        "scalars_8": lambda: scalars_8(one, 1.0, 0.5, 0.25, 2.0, 1.0, 0.5, 0.25, 2.0),
-        "template_no": lambda: scalars_0(one),
-        "template_yes": lambda: with_template(one, True),
+        "separate_4": lambda: lp.separate_4(*sep4),
+        "stacked_4": lambda: lp.stacked_4(stack4),
+        "separate_8": lambda: lp.separate_8(*sep8),
+        "stacked_8": lambda: lp.stacked_8(stack8),
+        "scalars_0": lambda: lp.scalars_0(one),
+        "scalars_4": lambda: lp.scalars_4(one, 1.0, 0.5, 0.25, 2.0),
+        "scalars_8": lambda: lp.scalars_8(one, 1.0, 0.5, 0.25, 2.0, 1.0, 0.5, 0.25, 2.0),
+        "template_no": lambda: lp.scalars_0(one),
+        "template_yes": lambda: lp.with_template(one, True),
         "numpy_4": lambda: numpy_update(sep4),
         "numpy_8": lambda: numpy_update(sep8),
     }
@@ -145,8 +74,8 @@ def check_stacked(ny: int, nx: int) -> float:
     rng = np.random.default_rng(1)
     stack = rng.random((8, ny, nx))
     sep = [stack[k].copy() for k in range(8)]
-    separate_8(*sep)
-    stacked_8(stack)
+    lp.separate_8(*sep)
+    lp.stacked_8(stack)
     return float(np.abs(stack[7] - sep[7]).max())
 
 
