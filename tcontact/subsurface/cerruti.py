@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rectangle import double_difference, inv_rho_plus
+from .rectangle import corner_terms, double_difference, inv_rho_plus
 
 #: How the components (xx, yy, zz, yz, xz, xy) map when x and y are exchanged.
 SWAP_XY = (1, 0, 2, 4, 3, 5)
@@ -115,14 +115,8 @@ def traction_stress(x, y, z, a: float, b: float, poisson: float, direction: str 
 
 def _corner_displacement(X: np.ndarray, Y: np.ndarray, z: np.ndarray) -> dict[str, np.ndarray]:
     """Corner functions of the qx displacements (unit traction)."""
-    sx = np.sqrt(X * X + z * z)
-    sy = np.sqrt(Y * Y + z * z)
-    rho = np.sqrt(X * X + Y * Y + z * z)
-    xy = X * Y
-    r2 = X * X + Y * Y
+    rho, xy, r2, ay, ax = corner_terms(X, Y, z)
     with np.errstate(divide="ignore", invalid="ignore"):
-        ay = np.arcsinh(Y / sx)
-        ax = np.arcsinh(X / sy)
         tx = np.arctan2(xy * r2, (rho + z) * (X * X * rho + z * Y * Y))
         lg = np.log(rho + z)
         return {

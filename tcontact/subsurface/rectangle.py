@@ -115,16 +115,24 @@ def rectangle_stress(x, y, z, a: float, b: float, poisson: float) -> np.ndarray:
     return out
 
 
+def corner_terms(X: np.ndarray, Y: np.ndarray, z: np.ndarray):
+    """The terms every displacement corner function is built of, at corner offsets (X, Y) and depth z [m].
+
+    Returns (rho, xy, r2, ay, ax), each of the broadcast shape: ρ = |(X, Y, z)|, X·Y, X² + Y²,
+    asinh(Y / √(X² + z²)) and asinh(X / √(Y² + z²)) (0/0 on an edge at z = 0 left as NaN for
+    the caller's terms, which vanish there).
+    """
+    rho = np.sqrt(X * X + Y * Y + z * z)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ay = np.arcsinh(Y / np.sqrt(X * X + z * z))
+        ax = np.arcsinh(X / np.sqrt(Y * Y + z * z))
+    return rho, X * Y, X * X + Y * Y, ay, ax
+
+
 def _corner_displacement(X: np.ndarray, Y: np.ndarray, z: np.ndarray) -> dict[str, np.ndarray]:
     """Corner functions of ψ, its first derivatives and those of ψ1 (unit pressure)."""
-    sx = np.sqrt(X * X + z * z)
-    sy = np.sqrt(Y * Y + z * z)
-    rho = np.sqrt(X * X + Y * Y + z * z)
-    xy = X * Y
-    r2 = X * X + Y * Y
+    rho, xy, r2, ay, ax = corner_terms(X, Y, z)
     with np.errstate(divide="ignore", invalid="ignore"):
-        ay = np.arcsinh(Y / sx)
-        ax = np.arcsinh(X / sy)
         at = np.arctan2(xy, z * rho)
         return {
             "psi": X * ay + Y * ax - z * at,
