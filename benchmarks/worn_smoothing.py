@@ -29,6 +29,7 @@ from worn_profiles import worn_points  # noqa: E402
 from tcontact.geometry.gap import solve_wheel_rail  # noqa: E402
 from tcontact.geometry.installation import Installation  # noqa: E402
 from tcontact.geometry.profiles import PointProfile  # noqa: E402
+from tcontact.geometry.readers import DEFAULT_SMOOTHING  # noqa: E402
 from tcontact.materials import STEEL, combined_modulus  # noqa: E402
 
 MM = 1e-3
@@ -44,8 +45,8 @@ def grid_summary(wheel, rail, shift_mm: float):
 def profile(body: str, length: str, noise: float, seed: int, keep_joints: bool = True) -> PointProfile:
     if length == "clean":
         return PointProfile(*worn_points(body), body=body, warn=False)
-    adaptive = length == "auto"  # the CLI default: adaptive length, nominal 1 mm
-    return PointProfile(*worn_points(body, noise, seed=seed), body=body, smoothing=1 * MM if adaptive else
+    adaptive = length == "auto"  # the CLI default: the adaptive length (nominal DEFAULT_SMOOTHING)
+    return PointProfile(*worn_points(body, noise, seed=seed), body=body, smoothing=DEFAULT_SMOOTHING if adaptive else
                         float(length) * MM, warn=False, keep_joints=keep_joints, adaptive_smoothing=adaptive)
 
 
