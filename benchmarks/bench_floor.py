@@ -103,8 +103,10 @@ for mod in (kproj, kc, hc):
     for name, obj in list(vars(mod).items()):
         if hasattr(obj, "_primal"):  # a @ti.kernel
             setattr(mod, name, counting(obj))
-kproj.update_pressure = (lambda f: (lambda *a: (count.__setitem__("its", count["its"] + 1), f(*a))[1]))(
-    kproj.update_pressure)
+# One launch of the step kernel per iteration (update_pressure in trees before it was fused into step_and_project).
+step_name = "step_and_project" if hasattr(kproj, "step_and_project") else "update_pressure"
+setattr(kproj, step_name, (lambda f: (lambda *a: (count.__setitem__("its", count["its"] + 1), f(*a))[1]))(
+    getattr(kproj, step_name)))
 solve_grid(gap, e_star, load=load, settings=settings)
 np.save(out, res.pressure.pressure)
 print(json.dumps({"cells": [fine[1], fine[0]], "its": res.convergence.iterations, "all_its": count["its"],

@@ -25,8 +25,8 @@ In one process:
 4. Kalker's exact tangential solve (Newton, nested start) on a Hertz patch (a/b ≈ 1.5,
    100 kN, creepages ξ = 1e-3, η = 5e-4, φ = 2 1/m, μ = 0.3: partial slip with spin) at
    ``--tangential`` cells per semi-axis, both loop modes alternating.
-5. With ``--passes``: single launches of two solver kernels (``update_pressure``,
-   ``step_dots_from_padded``) on random fields of those (ny)x(nx) shapes, both modes
+5. With ``--passes``: single launches of two solver kernels (``step_and_project``,
+   ``rescale_and_mask``) on random fields of those (ny)x(nx) shapes, both modes
    alternating call by call, best of 5 (20 below 10^6 cells) [ms].
 
 Kernels are compiled and kernel spectra cached by a first solve in each mode, outside the clock.
@@ -146,10 +146,12 @@ def single_passes(ny: int, nx: int) -> dict:
     fields = rng.random((projection.N_FIELDS, ny, nx))
     delta = rng.random((ny, nx))
     padded = rng.random((ny, transforms.padded_shape(ny, nx)[1]))
-    partial = np.zeros((ny, 4))
+    sums = np.zeros((ny + 1, projection.N_SCALARS))
+    sums[-1, projection.N_CONTACT] = 1.0
     kernels = {
-        "update_pressure": lambda serial: projection.update_pressure(fields, 0.1, delta, partial, serial),
-        "step_dots_from_padded": lambda serial: projection.step_dots_from_padded(padded, 0.5, fields, partial, serial),
+        "step_and_project": lambda serial: projection.step_and_project(padded, 0.5, fields, delta, sums, serial),
+        "rescale_and_mask": lambda serial: projection.rescale_and_mask(fields, 1.0, 1, delta, 0.0, 0.0, delta, sums,
+                                                                       serial),
     }
     out = {}
     for name, kernel in kernels.items():

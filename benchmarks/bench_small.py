@@ -274,8 +274,8 @@ def warm_starts(loads_kn: list[float]) -> dict:
 
 def launch_costs(ny: int, nx: int, calls: int = 300) -> dict:
     """Median wall time [s] of one launch of two solver kernels on an (ny, nx) grid:
-    ``update_direction`` (2 ndarray arguments: the stacked fields and the transform's input, one
-    scalar) and ``rescale_and_change`` (3 ndarrays, 5 scalars), with the outer loop serial and
+    ``update_direction`` (3 ndarray arguments: the stacked fields, the transform's input and the
+    sums) and ``rescale_and_mask`` (4 ndarrays, 4 scalars), with the outer loop serial and
     parallel (``launch_<kernel>_serial_s``, ``launch_<kernel>_parallel_s``, alternating call by
     call), in the mode the solver picks there (``launch_<kernel>_s``:
     :func:`tcontact.backend.serial_loops_for`), and of the update of ``update_direction`` in numpy
@@ -288,11 +288,12 @@ def launch_costs(ny: int, nx: int, calls: int = 300) -> dict:
     rng = np.random.default_rng(0)
     fields = rng.random((projection.N_FIELDS, ny, nx))
     p, g, t, copy = (rng.random((ny, nx)) for _ in range(4))
-    partial = np.zeros((ny, 4))
+    sums = np.zeros((ny + 1, projection.N_SCALARS))
+    sums[-1, projection.G_OLD] = 1.0
     kernels = {
-        "update_direction": lambda serial: projection.update_direction(fields, 0.5, copy, serial),
-        "rescale_and_change": lambda serial: projection.rescale_and_change(fields, 1.0, 0.1, 1, copy, 0.0, 0.0,
-                                                                           partial, serial),
+        "update_direction": lambda serial: projection.update_direction(fields, copy, sums, serial),
+        "rescale_and_mask": lambda serial: projection.rescale_and_mask(fields, 1.0, 1, copy, 0.0, 0.0, copy, sums,
+                                                                       serial),
     }
     times: dict[str, list[float]] = {}
     for _ in range(calls):
@@ -376,8 +377,8 @@ def one_case_part(loads: list[float], results: dict) -> None:
           f"patch gaps {1e3 * part['gaps_wall_s']:.0f} ms (both wheels), kernel spectrum "
           f"{1e3 * part['spectrum_wall_s']:.1f} ms")
     print(f"  one kernel launch on the {part['cold_patches'][0][1]} × {part['cold_patches'][0][2]} grid: "
-          f"update_direction {1e6 * part['launch_update_direction_s']:.0f} µs, rescale_and_change "
-          f"{1e6 * part['launch_rescale_and_change_s']:.0f} µs; update_direction's update in numpy "
+          f"update_direction {1e6 * part['launch_update_direction_s']:.0f} µs, rescale_and_mask "
+          f"{1e6 * part['launch_rescale_and_mask_s']:.0f} µs; update_direction's update in numpy "
           f"{1e6 * part['numpy_update_direction_s']:.0f} µs")
     for label in ("cold", "load_step"):
         print(f"  {label:>9}: case {1e3 * part[f'{label}_case_wall_s']:.0f} ms wall "

@@ -12,19 +12,30 @@ about 20 µs (Taichi 1.7.4, 25×43 cells, benchmarks/bench_launch.py), which dom
 The contact set is {p > 0}.
 
 Reductions are partitioned by rows: the outer loop over rows runs in parallel, each row is
-summed serially into ``partial[iy, j]`` (shape (ny, >= 4)), and the caller adds the rows up.
+summed serially into ``sums[iy, j]`` (``sums`` of shape (ny + 1, N_SCALARS); j < 4), and a
+single-iteration serial loop of the same kernel adds the rows up in row order into the
+scalars row ``sums[ny]`` (columns named below) and derives from them the scalars the next
+loop uses (the shift of the gap, β, τ). Top-level loops of one kernel run one after another
+(Taichi offloads each as its own task, with a barrier between them), so one launch can
+reduce and then use the result; the caller reads the few scalars it needs from the last row.
 That avoids contended atomics (measured 10–100× slower than ``np.dot`` here) and makes
-every sum independent of thread scheduling, so results are bit-for-bit reproducible.
+every sum independent of thread scheduling, so results are bit-for-bit reproducible. One
+iteration of the solver is 3 launches (``direction_from_padded`` or ``update_direction``,
+``step_and_project``, ``rescale_and_mask``), 4 where u = K p is transformed afresh
+(``gap_mask_from_padded``): a launch costs more than a pass over a small grid. The scalar
+formulas in the kernels are compiled with Taichi's fast math (FMA contraction), so they may
+differ from the same formula in Python in the last bit.
 
 Each pass over a large grid is memory-bound, so the work between two global reductions is
-fused into one kernel, and the kernels that consume a convolution read its padded product
+fused into one pass, and the kernels that consume a convolution read its padded product
 (``padded``, shape (ny, Lx >= nx), float64 or float32) and crop and scale it in their own
 pass. Arrays typed ``ANY`` may be float64 or float32 (one compiled instance per dtype): the
 transforms' inputs in the search precision, which cannot share the float64 stack.
 
-``serial`` (compile time, one instance per value): True runs the outer loop on the calling
-thread (``ti.loop_config(serialize=True)``), False hands it to Taichi's parallel for. The
-results are the same bit for bit: each row's sums are serial either way.
+``serial`` (compile time, one instance per value): True runs the loops over rows on the calling
+thread (``ti.loop_config(serialize=True)``), False hands them to Taichi's parallel for (the
+single-iteration loops that add the rows up are serial in both). The results are the same bit
+for bit: each row's sums are serial either way.
 :func:`tcontact.backend.serial_loops_for` decides per grid (serial on the CPU below a size,
 where the parallel-for machinery costs more than the loop; never on CUDA).
 """
@@ -50,73 +61,175 @@ K_DIRECTION = 6
 #: Number of slots: the first axis of ``fields``.
 N_FIELDS = 7
 
+#: Columns of the scalars row, the last row of ``sums`` (shape (ny + 1, N_SCALARS)): the
+#: solver's scalars, reduced from the rows' partial sums and used inside the kernels that
+#: compute them. Inputs set once by the caller: LOAD_CONTROL (1 under load control, else 0),
+#: G_OLD (1 at the start) and CONJUGATE (0 at the start); every other column is an output.
+#: |c|, the contact cells (p > 0), and Σ_c g before the shift (``gap_mask_from_padded``, ``rescale_and_mask``).
+N_CONTACT = 0
+RAW_SUM_G = 1
+#: The shift removed from g: Σ_c g / |c| under load control, else 0 [m].
+SHIFT = 2
+#: Σ_c g² and Σ_c g after the shift (the plain CG residual norm; Σ_c g: 0 up to round-off under load control).
+GAP_NORM = 3
+SUM_G = 4
+#: 1 under load control, else 0 (input).
+LOAD_CONTROL = 5
+#: The residual norm of this direction (Σ_c z·g with the preconditioner, Σ_c g² without) and the previous one's.
+G_NORM = 6
+G_OLD = 7
+#: 1 when the previous step re-entered no point, so that β = G_NORM / G_OLD is used; else β = 0.
+CONJUGATE = 8
+#: The mean of the preconditioned gap on the contact set (load control), and β.
+Z_SHIFT = 9
+BETA = 10
+#: The step's denominator t·Kt (less its contact-set mean under load control) and τ = g·t / denominator
+#: (0 and no step where the denominator is not > 0).
+DENOMINATOR = 11
+TAU = 12
+#: Of the step: Σ p, overlap (re-entered) count, new contact count, clipped count.
+SUM_P = 13
+N_OVERLAP = 14
+N_ACTIVE = 15
+N_CLIPPED = 16
+#: Of the rescale: Σ|p − p_old| and Σ p.
+CHANGE = 17
+TOTAL = 18
+#: Number of scalar columns: the second axis of ``sums`` (>= the 4 columns of the row sums).
+N_SCALARS = 19
+
 FIELDS = ti.types.ndarray(dtype=REAL, ndim=3)
-PARTIAL = ti.types.ndarray(dtype=REAL, ndim=2)
 FIELD = ti.types.ndarray(dtype=REAL, ndim=2)
+SUMS = ti.types.ndarray(dtype=REAL, ndim=2)
 ANY = ti.types.ndarray(ndim=2)
 
 
-@ti.kernel
-def gap_from_padded(padded: ANY, scale: REAL, fields: FIELDS, offset: REAL, partial: PARTIAL, serial: ti.template()):
-    """DISPLACEMENT u = scale · padded (cropped); GAP g = u + h − offset everywhere; per row: [0] Σ_c g, [1] |c|."""
-    ti.loop_config(serialize=serial)
-    for iy in range(fields.shape[1]):
-        s0 = ti.cast(0.0, REAL)
-        s1 = ti.cast(0.0, REAL)
-        for ix in range(fields.shape[2]):
-            uk = scale * padded[iy, ix]
-            fields[DISPLACEMENT, iy, ix] = uk
-            gk = uk + fields[UNDEFORMED_GAP, iy, ix] - offset
-            fields[GAP, iy, ix] = gk
-            if fields[P, iy, ix] > 0.0:
-                s0 += gk
-                s1 += 1.0
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
+@ti.func
+def add_rows(sums: ti.template(), j: ti.template()) -> REAL:
+    """Σ over the rows of column j of ``sums`` (all but its last, the scalars row), in row order."""
+    s = ti.cast(0.0, REAL)
+    for iy in range(sums.shape[0] - 1):
+        s += sums[iy, j]
+    return s
+
+
+@ti.func
+def gap_row(padded: ti.template(), scale: REAL, fields: ti.template(), offset: REAL, sums: ti.template(), iy):
+    """Row iy: DISPLACEMENT u = scale · padded (cropped); GAP g = u + h − offset; sums[iy]: [0] Σ_c g, [1] |c|."""
+    s0 = ti.cast(0.0, REAL)
+    s1 = ti.cast(0.0, REAL)
+    for ix in range(fields.shape[2]):
+        uk = scale * padded[iy, ix]
+        fields[DISPLACEMENT, iy, ix] = uk
+        gk = uk + fields[UNDEFORMED_GAP, iy, ix] - offset
+        fields[GAP, iy, ix] = gk
+        if fields[P, iy, ix] > 0.0:
+            s0 += gk
+            s1 += 1.0
+    sums[iy, 0] = s0
+    sums[iy, 1] = s1
+
+
+@ti.func
+def gap_shift(sums: ti.template(), first: ti.template()):
+    """The scalars N_CONTACT, RAW_SUM_G and SHIFT from the rows' [first] Σ_c g, [first + 1] |c|."""
+    ny = sums.shape[0] - 1
+    raw = add_rows(sums, first)
+    n = add_rows(sums, first + 1)
+    sums[ny, RAW_SUM_G] = raw
+    sums[ny, N_CONTACT] = n
+    shift = ti.cast(0.0, REAL)
+    if sums[ny, LOAD_CONTROL] > 0.0 and n > 0.0:
+        shift = raw / n
+    sums[ny, SHIFT] = shift
+
+
+@ti.func
+def mask_row(fields: ti.template(), out: ti.template(), sums: ti.template(), iy):
+    """Row iy: GAP g −= SHIFT; out = g on the contact set, 0 elsewhere; sums[iy]: [0] Σ_c g², [1] Σ_c g."""
+    shift = sums[sums.shape[0] - 1, SHIFT]
+    s0 = ti.cast(0.0, REAL)
+    s1 = ti.cast(0.0, REAL)
+    for ix in range(fields.shape[2]):
+        gk = fields[GAP, iy, ix] - shift
+        fields[GAP, iy, ix] = gk
+        v = ti.cast(0.0, REAL)
+        if fields[P, iy, ix] > 0.0:
+            s0 += gk * gk
+            s1 += gk
+            v = gk
+        out[iy, ix] = v
+    sums[iy, 0] = s0
+    sums[iy, 1] = s1
+
+
+@ti.func
+def mask_norms(sums: ti.template()):
+    """The scalars GAP_NORM (Σ_c g²) and SUM_G (Σ_c g) from the rows of ``mask_row``."""
+    ny = sums.shape[0] - 1
+    sums[ny, GAP_NORM] = add_rows(sums, 0)
+    sums[ny, SUM_G] = add_rows(sums, 1)
 
 
 @ti.kernel
-def shift_and_norm(fields: FIELDS, shift: REAL, partial: PARTIAL, serial: ti.template()):
-    """GAP g −= shift everywhere; per row: [0] Σ_c g² (the CG residual norm G), [1] Σ_c g."""
+def gap_from_padded(padded: ANY, scale: REAL, fields: FIELDS, offset: REAL, sums: SUMS, serial: ti.template()):
+    """DISPLACEMENT u = scale · padded (cropped); GAP g = u + h − offset everywhere; per row: [0] Σ_c g, [1] |c|.
+
+    The rows only (the final gap of a solve); the caller adds them up.
+    """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
-        s0 = ti.cast(0.0, REAL)
-        s1 = ti.cast(0.0, REAL)
-        for ix in range(fields.shape[2]):
-            gk = fields[GAP, iy, ix] - shift
-            fields[GAP, iy, ix] = gk
-            if fields[P, iy, ix] > 0.0:
-                s0 += gk * gk
-                s1 += gk
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
+        gap_row(padded, scale, fields, offset, sums, iy)
 
 
 @ti.kernel
-def shift_norm_mask(fields: FIELDS, shift: REAL, out: ANY, partial: PARTIAL, serial: ti.template()):
-    """GAP g −= shift everywhere; out = g on the contact set, 0 elsewhere; per row: [0] Σ_c g², [1] Σ_c g."""
+def gap_mask_from_padded(padded: ANY, scale: REAL, fields: FIELDS, offset: REAL, out: ANY, sums: SUMS,
+                         serial: ti.template()):
+    """u = K p and g = u + h − offset from the padded product, then g −= SHIFT and its masked copy ``out``.
+
+    DISPLACEMENT u = scale · padded (cropped), GAP g = u + h − offset; scalars N_CONTACT,
+    RAW_SUM_G, SHIFT (the contact-set mean of g under load control, else 0); then g −= SHIFT
+    everywhere, ``out`` = g on the contact set and 0 elsewhere (the preconditioner's input),
+    scalars GAP_NORM, SUM_G.
+    """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
-        s0 = ti.cast(0.0, REAL)
-        s1 = ti.cast(0.0, REAL)
-        for ix in range(fields.shape[2]):
-            gk = fields[GAP, iy, ix] - shift
-            fields[GAP, iy, ix] = gk
-            v = ti.cast(0.0, REAL)
-            if fields[P, iy, ix] > 0.0:
-                s0 += gk * gk
-                s1 += gk
-                v = gk
-            out[iy, ix] = v
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
+        gap_row(padded, scale, fields, offset, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        gap_shift(sums, 0)
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        mask_row(fields, out, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        mask_norms(sums)
+
+
+@ti.func
+def conjugate_beta(sums: ti.template(), g_norm: REAL):
+    """G_NORM = g_norm; BETA = g_norm / G_OLD where CONJUGATE, else 0; then G_OLD = g_norm."""
+    ny = sums.shape[0] - 1
+    beta = ti.cast(0.0, REAL)
+    if sums[ny, CONJUGATE] > 0.0:
+        beta = g_norm / sums[ny, G_OLD]
+    sums[ny, BETA] = beta
+    sums[ny, G_NORM] = g_norm
+    sums[ny, G_OLD] = g_norm
 
 
 @ti.kernel
-def update_direction(fields: FIELDS, beta: REAL, t_copy: ANY, serial: ti.template()):
-    """DIRECTION t = g + β t on the contact set, 0 elsewhere; ``t_copy`` = t in its own precision (the transform's input)."""
+def update_direction(fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.template()):
+    """Without preconditioner: G_NORM = GAP_NORM, β (``conjugate_beta``); DIRECTION t = g + β t on the contact set, 0 elsewhere.
+
+    ``t_copy`` = t in its own precision (the transform's input).
+    """
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        conjugate_beta(sums, sums[sums.shape[0] - 1, GAP_NORM])
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
+        beta = sums[sums.shape[0] - 1, BETA]
         for ix in range(fields.shape[2]):
             tk = ti.cast(0.0, REAL)
             if fields[P, iy, ix] > 0.0:
@@ -125,37 +238,56 @@ def update_direction(fields: FIELDS, beta: REAL, t_copy: ANY, serial: ti.templat
             t_copy[iy, ix] = tk
 
 
+@ti.func
+def z_sums_row(padded: ti.template(), scale: REAL, p: ti.template(), g: ti.template(), sums: ti.template(), iy):
+    """Row iy, z = scale · padded (cropped), over the contact set: sums[iy]: [0] Σ z, [1] Σ z·g."""
+    s0 = ti.cast(0.0, REAL)
+    s1 = ti.cast(0.0, REAL)
+    for ix in range(p.shape[1]):
+        if p[iy, ix] > 0.0:
+            zk = scale * padded[iy, ix]
+            s0 += zk
+            s1 += zk * g[iy, ix]
+    sums[iy, 0] = s0
+    sums[iy, 1] = s1
+
+
+@ti.func
+def preconditioned_beta(sums: ti.template()):
+    """Z_SHIFT = Σ_c z / |c| (load control, else 0), G_NORM = Σ_c z·g − Z_SHIFT · SUM_G, then β (``conjugate_beta``)."""
+    ny = sums.shape[0] - 1
+    sum_z = add_rows(sums, 0)
+    sum_zg = add_rows(sums, 1)
+    z_shift = ti.cast(0.0, REAL)
+    if sums[ny, LOAD_CONTROL] > 0.0:
+        z_shift = sum_z / sums[ny, N_CONTACT]
+    sums[ny, Z_SHIFT] = z_shift
+    conjugate_beta(sums, sum_zg - z_shift * sums[ny, SUM_G])
+
+
 @ti.kernel
-def contact_sums_from_padded(padded: ANY, scale: REAL, p: FIELD, g: FIELD, partial: PARTIAL, serial: ti.template()):
-    """With z = scale · padded (cropped), per row over the contact set: [0] Σ z, [1] Σ z·g.
-
-    ``p`` and ``g`` are the (ny, nx) views ``fields[P]`` and ``fields[GAP]``, not the stack: this
-    loop only reads, and reading both from one stacked array lets LLVM vectorize the masked sums
-    under Taichi's fast math, which reorders them (measured: the rows' sums 1 ulp apart, the
-    solution of the fft32 iteration then 1e-10 p_max away from the sequential order's).
-    """
-    ti.loop_config(serialize=serial)
-    for iy in range(p.shape[0]):
-        s0 = ti.cast(0.0, REAL)
-        s1 = ti.cast(0.0, REAL)
-        for ix in range(p.shape[1]):
-            if p[iy, ix] > 0.0:
-                zk = scale * padded[iy, ix]
-                s0 += zk
-                s1 += zk * g[iy, ix]
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
-
-
-@ti.kernel
-def direction_from_padded(padded: ANY, scale: REAL, shift: REAL, fields: FIELDS, beta: REAL, t_copy: ANY,
+def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, p: FIELD, g: FIELD, t_copy: ANY, sums: SUMS,
                           serial: ti.template()):
-    """DIRECTION t = (scale · padded − shift) + β t on the contact set, 0 elsewhere; ``t_copy`` = t in its own precision.
+    """With the preconditioner: DIRECTION t = z + β t on the contact set, 0 elsewhere, z = P(scale · padded − Z_SHIFT).
 
-    The preconditioned gap z = P(scale · padded − shift) is never stored: it only enters t.
+    ``padded`` holds K⁻¹ of the masked gap; the sums of z and z·g over the contact set give
+    Z_SHIFT, G_NORM = Σ_c z·g (z with its mean removed) and β (``preconditioned_beta``) before
+    t is updated; ``t_copy`` = t in its own precision. The preconditioned gap z is never stored.
+    ``p`` and ``g`` are the (ny, nx) views ``fields[P]`` and ``fields[GAP]``: reading them from
+    the stack lets LLVM vectorize the masked sums under Taichi's fast math, which reorders them
+    (measured: the rows' sums 1 ulp apart, the solution of the fft32 iteration then 1e-10 p_max
+    away from the sequential order's).
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
+        z_sums_row(padded, scale, p, g, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        preconditioned_beta(sums)
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        shift = sums[sums.shape[0] - 1, Z_SHIFT]
+        beta = sums[sums.shape[0] - 1, BETA]
         for ix in range(fields.shape[2]):
             tk = ti.cast(0.0, REAL)
             if fields[P, iy, ix] > 0.0:
@@ -164,109 +296,183 @@ def direction_from_padded(padded: ANY, scale: REAL, shift: REAL, fields: FIELDS,
             t_copy[iy, ix] = tk
 
 
-@ti.kernel
-def step_dots_from_padded(padded: ANY, scale: REAL, fields: FIELDS, partial: PARTIAL, serial: ti.template()):
-    """K_DIRECTION r = scale · padded (cropped: r = K t); per row, over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
-    ti.loop_config(serialize=serial)
-    for iy in range(fields.shape[1]):
-        s0 = ti.cast(0.0, REAL)
-        s1 = ti.cast(0.0, REAL)
-        s2 = ti.cast(0.0, REAL)
-        s3 = ti.cast(0.0, REAL)
-        for ix in range(fields.shape[2]):
-            rk = scale * padded[iy, ix]
-            fields[K_DIRECTION, iy, ix] = rk
-            if fields[P, iy, ix] > 0.0:
-                tk = fields[DIRECTION, iy, ix]
-                s0 += rk
-                s1 += rk * tk
-                s2 += tk
-                s3 += fields[GAP, iy, ix] * tk
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
-        partial[iy, 2] = s2
-        partial[iy, 3] = s3
+@ti.func
+def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), sums: ti.template(), iy):
+    """Row iy: K_DIRECTION r = scale · padded (cropped); over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
+    s0 = ti.cast(0.0, REAL)
+    s1 = ti.cast(0.0, REAL)
+    s2 = ti.cast(0.0, REAL)
+    s3 = ti.cast(0.0, REAL)
+    for ix in range(fields.shape[2]):
+        rk = scale * padded[iy, ix]
+        fields[K_DIRECTION, iy, ix] = rk
+        if fields[P, iy, ix] > 0.0:
+            tk = fields[DIRECTION, iy, ix]
+            s0 += rk
+            s1 += rk * tk
+            s2 += tk
+            s3 += fields[GAP, iy, ix] * tk
+    sums[iy, 0] = s0
+    sums[iy, 1] = s1
+    sums[iy, 2] = s2
+    sums[iy, 3] = s3
+
+
+@ti.func
+def step_length(sums: ti.template()):
+    """DENOMINATOR = Σ r·t − (Σ r / |c|) Σ t (load control; else Σ r·t) and TAU = Σ g·t / DENOMINATOR (0 if not > 0)."""
+    ny = sums.shape[0] - 1
+    sum_r = add_rows(sums, 0)
+    sum_rt = add_rows(sums, 1)
+    sum_t = add_rows(sums, 2)
+    sum_gt = add_rows(sums, 3)
+    denominator = sum_rt
+    if sums[ny, LOAD_CONTROL] > 0.0:
+        denominator = sum_rt - (sum_r / sums[ny, N_CONTACT]) * sum_t
+    tau = ti.cast(0.0, REAL)
+    if denominator > 0.0:
+        tau = sum_gt / denominator
+    sums[ny, DENOMINATOR] = denominator
+    sums[ny, TAU] = tau
+
+
+@ti.func
+def update_pressure_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.template(), iy):
+    """Row iy of the step, projection and re-entry (see ``step_and_project``); sums[iy]: [0] Σ p, [1] overlaps, [2] |c_new|, [3] clipped."""
+    s0 = ti.cast(0.0, REAL)
+    s1 = ti.cast(0.0, REAL)
+    s2 = ti.cast(0.0, REAL)
+    s3 = ti.cast(0.0, REAL)
+    for ix in range(fields.shape[2]):
+        pk = fields[P, iy, ix]
+        fields[P_OLD, iy, ix] = pk
+        new = ti.cast(0.0, REAL)
+        d = ti.cast(0.0, REAL)
+        if pk > 0.0:
+            new = pk - tau * fields[DIRECTION, iy, ix]
+            if new <= 0.0:
+                d = -new
+                new = 0.0
+                s3 += 1.0
+        elif fields[GAP, iy, ix] < 0.0:
+            new = -tau * fields[GAP, iy, ix]
+            d = new
+            s1 += 1.0
+        fields[P, iy, ix] = new
+        delta[iy, ix] = d
+        s0 += new
+        if new > 0.0:
+            s2 += 1.0
+    sums[iy, 0] = s0
+    sums[iy, 1] = s1
+    sums[iy, 2] = s2
+    sums[iy, 3] = s3
+
+
+@ti.func
+def step_counts(sums: ti.template()):
+    """SUM_P, N_OVERLAP, N_ACTIVE, N_CLIPPED from the rows of ``update_pressure_row``; CONJUGATE = (no overlap)."""
+    ny = sums.shape[0] - 1
+    for j in ti.static(range(4)):
+        sums[ny, SUM_P + j] = add_rows(sums, j)
+    sums[ny, CONJUGATE] = ti.select(sums[ny, N_OVERLAP] == 0.0, 1.0, 0.0)
 
 
 @ti.kernel
-def update_pressure(fields: FIELDS, tau: REAL, delta: ANY, partial: PARTIAL, serial: ti.template()):
-    """Step, projection and re-entry in one pass.
+def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums: SUMS, serial: ti.template()):
+    """r = K t from the padded product, the step length τ, then step, projection and re-entry of p, in one launch.
 
-    P_OLD = p; on the contact set p = max(p − τ t, 0); where p was 0 and the gap is negative
-    (overlap), p = −τ g re-enters the set. ``delta`` = p − (p_old − τ t), the departure from
-    the plain step (nonzero only where a point was clipped or re-entered; t is 0 off the set).
-    Per row: [0] Σ p, [1] overlap count, [2] new contact count, [3] count of points clipped to 0.
+    K_DIRECTION r = scale · padded (cropped); DENOMINATOR and TAU (``step_length``); if the
+    denominator is > 0 (else nothing more is written): P_OLD = p; on the contact set
+    p = max(p − τ t, 0); where p was 0 and the gap is negative (overlap), p = −τ g re-enters
+    the set. ``delta`` = p − (p_old − τ t), the departure from the plain step (nonzero only
+    where a point was clipped or re-entered; t is 0 off the set). Scalars SUM_P, N_OVERLAP,
+    N_ACTIVE, N_CLIPPED and CONJUGATE (``step_counts``).
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
-        s0 = ti.cast(0.0, REAL)
-        s1 = ti.cast(0.0, REAL)
-        s2 = ti.cast(0.0, REAL)
-        s3 = ti.cast(0.0, REAL)
-        for ix in range(fields.shape[2]):
-            pk = fields[P, iy, ix]
-            fields[P_OLD, iy, ix] = pk
-            new = ti.cast(0.0, REAL)
-            d = ti.cast(0.0, REAL)
+        step_dots_row(padded, scale, fields, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        step_length(sums)
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        ny = sums.shape[0] - 1
+        if sums[ny, DENOMINATOR] > 0.0:
+            update_pressure_row(fields, sums[ny, TAU], delta, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        if sums[sums.shape[0] - 1, DENOMINATOR] > 0.0:
+            step_counts(sums)
+
+
+@ti.func
+def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, correction: ti.template(),
+                weight: REAL, offset: REAL, sums: ti.template(), iy):
+    """Row iy of ``rescale_and_mask``'s first pass; sums[iy]: [0] Σ|p − p_old|, [1] Σ p, [2] Σ_c g, [3] |c| (0, 0 with move_u = 0)."""
+    s0 = ti.cast(0.0, REAL)
+    s1 = ti.cast(0.0, REAL)
+    s2 = ti.cast(0.0, REAL)
+    s3 = ti.cast(0.0, REAL)
+    for ix in range(fields.shape[2]):
+        pk = fields[P, iy, ix] * scale
+        fields[P, iy, ix] = pk
+        s0 += ti.abs(pk - fields[P_OLD, iy, ix])
+        s1 += pk
+        if move_u > 0:
+            uk = fields[DISPLACEMENT, iy, ix] - tau * fields[K_DIRECTION, iy, ix]
+            if move_u == 2:
+                uk += weight * correction[iy, ix]
+            uk *= scale
+            fields[DISPLACEMENT, iy, ix] = uk
+            gk = uk + fields[UNDEFORMED_GAP, iy, ix] - offset
+            fields[GAP, iy, ix] = gk
             if pk > 0.0:
-                new = pk - tau * fields[DIRECTION, iy, ix]
-                if new <= 0.0:
-                    d = -new
-                    new = 0.0
-                    s3 += 1.0
-            elif fields[GAP, iy, ix] < 0.0:
-                new = -tau * fields[GAP, iy, ix]
-                d = new
-                s1 += 1.0
-            fields[P, iy, ix] = new
-            delta[iy, ix] = d
-            s0 += new
-            if new > 0.0:
-                s2 += 1.0
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
-        partial[iy, 2] = s2
-        partial[iy, 3] = s3
+                s2 += gk
+                s3 += 1.0
+    sums[iy, 0] = s0
+    sums[iy, 1] = s1
+    sums[iy, 2] = s2
+    sums[iy, 3] = s3
+
+
+@ti.func
+def change_and_shift(sums: ti.template(), move_u: ti.i32):
+    """CHANGE, TOTAL from the rows' [0], [1]; with move_u > 0 also N_CONTACT, RAW_SUM_G and SHIFT from [2], [3]."""
+    ny = sums.shape[0] - 1
+    sums[ny, CHANGE] = add_rows(sums, 0)
+    sums[ny, TOTAL] = add_rows(sums, 1)
+    if move_u > 0:
+        gap_shift(sums, 2)
 
 
 @ti.kernel
-def rescale_and_change(
-    fields: FIELDS, scale: REAL, tau: REAL, move_u: ti.i32, correction: ANY, weight: REAL, offset: REAL,
-    partial: PARTIAL, serial: ti.template(),
+def rescale_and_mask(
+    fields: FIELDS, scale: REAL, move_u: ti.i32, correction: ANY, weight: REAL, offset: REAL, out: ANY,
+    sums: SUMS, serial: ti.template(),
 ):
-    """p *= scale; per row: [0] Σ|p − p_old|, [1] Σ p. With ``move_u`` also the new DISPLACEMENT and GAP.
+    """p *= scale; scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and g, shifted and masked.
 
     move_u = 1: u = scale·(u − τ r), the displacement of p = scale·(p − τ t) (r = K t, slot
-    K_DIRECTION); move_u = 2: u = scale·(u − τ r + weight · correction), where ``correction``
-    (ny', nx' >= (ny, nx), e.g. a padded product) holds K δ / weight for the departure δ of the
-    clipped and re-entered points (see ``update_pressure``). Either saves the transform pair of
-    u = K p. With move_u > 0 also g = u + h − offset everywhere and per row [2] Σ_c g, [3] |c|
-    over the new contact set (as ``gap_from_padded``); with move_u = 0 columns [2] and [3] are 0
-    and neither u, g nor ``correction`` is read.
+    K_DIRECTION, τ the scalar TAU); move_u = 2: u = scale·(u − τ r + weight · correction), where
+    ``correction`` (ny', nx' >= (ny, nx), e.g. a padded product) holds K δ / weight for the
+    departure δ of the clipped and re-entered points (see ``step_and_project``). Either saves
+    the transform pair of u = K p. With move_u > 0 then, as ``gap_mask_from_padded`` does:
+    g = u + h − offset, the scalars N_CONTACT, RAW_SUM_G and SHIFT over the new contact set,
+    g −= SHIFT, ``out`` = g masked to the contact set, GAP_NORM, SUM_G. With move_u = 0
+    neither u, g, ``out`` nor ``correction`` is touched and those scalars keep their values.
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
-        s0 = ti.cast(0.0, REAL)
-        s1 = ti.cast(0.0, REAL)
-        s2 = ti.cast(0.0, REAL)
-        s3 = ti.cast(0.0, REAL)
-        for ix in range(fields.shape[2]):
-            pk = fields[P, iy, ix] * scale
-            fields[P, iy, ix] = pk
-            s0 += ti.abs(pk - fields[P_OLD, iy, ix])
-            s1 += pk
-            if move_u > 0:
-                uk = fields[DISPLACEMENT, iy, ix] - tau * fields[K_DIRECTION, iy, ix]
-                if move_u == 2:
-                    uk += weight * correction[iy, ix]
-                uk *= scale
-                fields[DISPLACEMENT, iy, ix] = uk
-                gk = uk + fields[UNDEFORMED_GAP, iy, ix] - offset
-                fields[GAP, iy, ix] = gk
-                if pk > 0.0:
-                    s2 += gk
-                    s3 += 1.0
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
-        partial[iy, 2] = s2
-        partial[iy, 3] = s3
+        rescale_row(fields, scale, sums[sums.shape[0] - 1, TAU], move_u, correction, weight, offset, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        change_and_shift(sums, move_u)
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        if move_u > 0:
+            mask_row(fields, out, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        if move_u > 0:
+            mask_norms(sums)

@@ -67,6 +67,59 @@ def rescale_and_change(p, p_old, scale, u, r, tau, move_u, correction, weight, h
     return q, u, g, np.array(sums)
 
 
+def mean_shift(raw_sum, n, load_control):
+    """The shift of the gap: its contact-set mean under load control, else 0."""
+    return raw_sum / n if load_control and n > 0 else 0.0
+
+
+def gap_mask_from_padded(padded, scale, h, p, offset, load_control):
+    """u, the shifted g, its masked copy, and the scalars (by the kernels' column names)."""
+    u, g, (raw, n) = gap_from_padded(padded, scale, h, p, offset)
+    shift = mean_shift(raw, n, load_control)
+    g, out, (gap_norm, sum_g) = shift_norm_mask(g, p, shift)
+    return u, g, out, {"N_CONTACT": n, "RAW_SUM_G": raw, "SHIFT": shift, "GAP_NORM": gap_norm, "SUM_G": sum_g}
+
+
+def conjugate_beta(g_norm, g_old, conjugate):
+    """β = G/G_old when the previous step re-entered no point, else 0 (Polonsky & Keer 1999)."""
+    beta = g_norm / g_old if conjugate else 0.0
+    return {"BETA": beta, "G_NORM": g_norm, "G_OLD": g_norm}
+
+
+def preconditioned_direction(padded, scale, p, g, t, n_contact, sum_g, g_old, conjugate, load_control):
+    """t = P(z − mean) + β t with z = scale · padded, and the scalars."""
+    sum_z, sum_zg = contact_sums_from_padded(padded, scale, p, g)
+    z_shift = sum_z / n_contact if load_control else 0.0
+    scalars = {"Z_SHIFT": z_shift, **conjugate_beta(sum_zg - z_shift * sum_g, g_old, conjugate)}
+    return direction_from_padded(padded, scale, z_shift, p, t, scalars["BETA"]), scalars
+
+
+def step_and_project(padded, scale, p, g, t, n_contact, load_control):
+    """r, then (None where no step) new p, p_old, δ, and the scalars of the step."""
+    r, (sum_r, sum_rt, sum_t, sum_gt) = step_dots_from_padded(padded, scale, t, g, p)
+    denominator = sum_rt - (sum_r / n_contact) * sum_t if load_control else sum_rt
+    tau = sum_gt / denominator if denominator > 0 else 0.0
+    scalars = {"DENOMINATOR": denominator, "TAU": tau}
+    if not denominator > 0:
+        return r, None, None, None, scalars
+    new, old, delta, sums = update_pressure(p, g, t, tau)
+    scalars.update(zip(("SUM_P", "N_OVERLAP", "N_ACTIVE", "N_CLIPPED"), sums))
+    scalars["CONJUGATE"] = float(sums[1] == 0)
+    return r, new, old, delta, scalars
+
+
+def rescale_and_mask(p, p_old, scale, u, r, tau, move_u, correction, weight, h, offset, load_control):
+    """New p; with move_u also u, the shifted g and its masked copy (else None); the scalars."""
+    q, u, g, sums = rescale_and_change(p, p_old, scale, u, r, tau, move_u, correction, weight, h, offset)
+    scalars = {"CHANGE": sums[0], "TOTAL": sums[1]}
+    if not move_u:
+        return q, None, None, None, scalars
+    shift = mean_shift(sums[2], sums[3], load_control)
+    g, out, (gap_norm, sum_g) = shift_norm_mask(g, q, shift)
+    scalars.update(N_CONTACT=sums[3], RAW_SUM_G=sums[2], SHIFT=shift, GAP_NORM=gap_norm, SUM_G=sum_g)
+    return q, u, g, out, scalars
+
+
 def love_kernel_wrapped(shape, dx, dy):
     from tcontact.halfspace.influence import love_influence
 

@@ -47,6 +47,32 @@ def partial_for(shape):
     return np.full((shape[0], 4), np.nan)
 
 
+#: The columns of the scalars row (the last row of ``sums``), by name.
+SCALAR = {name: getattr(projection, name) for name in (
+    "N_CONTACT", "RAW_SUM_G", "SHIFT", "GAP_NORM", "SUM_G", "LOAD_CONTROL", "G_NORM", "G_OLD", "CONJUGATE",
+    "Z_SHIFT", "BETA", "DENOMINATOR", "TAU", "SUM_P", "N_OVERLAP", "N_ACTIVE", "N_CLIPPED", "CHANGE", "TOTAL")}
+
+
+def sums_for(shape, **inputs):
+    """A (ny + 1, N_SCALARS) array of NaN but for the scalar ``inputs`` (by column name) in its last row."""
+    sums = np.full((shape[0] + 1, projection.N_SCALARS), np.nan)
+    for name, value in inputs.items():
+        sums[-1, SCALAR[name]] = value
+    return sums
+
+
+def check_scalars(sums, expected, inputs, rtol=1e-13, atol=1e-14):
+    """The scalars row holds ``expected`` (by name), the ``inputs`` it was not meant to change, NaN elsewhere."""
+    row = sums[-1]
+    for name, value in expected.items():
+        np.testing.assert_allclose(row[SCALAR[name]], value, rtol=rtol, atol=atol, err_msg=name)
+    for name, value in inputs.items():
+        if name not in expected:
+            assert row[SCALAR[name]] == value, f"input {name} changed"
+    untouched = [col for name, col in SCALAR.items() if name not in expected and name not in inputs]
+    assert np.isnan(row[untouched]).all(), "a scalar column was written that should not be"
+
+
 def stacked(f, *names):
     """A (N_FIELDS, ny, nx) stack holding the fixture's fields ``names`` in their slots, NaN in every other."""
     out = np.full((projection.N_FIELDS, *f["p"].shape), np.nan)
@@ -65,46 +91,6 @@ def check_untouched(stack, f, read, written):
             np.testing.assert_array_equal(stack[slot], f[name], err_msg=f"slot {name} changed")
         else:
             assert np.isnan(stack[slot]).all(), f"slot {name} was written"
-
-
-def test_shift_and_norm(fields, serial):
-    f = fields
-    stack = stacked(f, "g", "p")
-    part = partial_for(f["g"].shape)
-    projection.shift_and_norm(stack, 0.3, part, serial)
-    g_ref, sums = twin.shift_and_norm(f["g"], f["p"], 0.3)
-    np.testing.assert_allclose(stack[projection.GAP], g_ref, atol=1e-15)
-    np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13, atol=1e-14)
-    check_untouched(stack, f, read={"p"}, written={"g"})
-
-
-@pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_update_direction(fields, dtype, serial):
-    f = fields
-    stack = stacked(f, "g", "p", "t")
-    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
-    projection.update_direction(stack, 0.7, copy, serial)
-    ref = twin.update_direction(f["g"], f["p"], f["t"], 0.7)
-    np.testing.assert_allclose(stack[projection.DIRECTION], ref, atol=1e-15)
-    np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
-    check_untouched(stack, f, read={"g", "p"}, written={"t"})
-
-
-def test_update_pressure(fields, serial):
-    f = fields
-    stack = stacked(f, "p", "g", "t")
-    delta = np.full(f["p"].shape, np.nan)
-    part = partial_for(f["p"].shape)
-    projection.update_pressure(stack, 0.4, delta, part, serial)
-    new, old, delta_ref, sums = twin.update_pressure(f["p"], f["g"], f["t"], 0.4)
-    p = stack[projection.P]
-    np.testing.assert_allclose(p, new, atol=1e-15)
-    np.testing.assert_array_equal(stack[projection.P_OLD], old)
-    np.testing.assert_allclose(delta, delta_ref, atol=1e-15)
-    assert np.count_nonzero(delta) == sums[1] + sums[3]  # only clipped and re-entered points depart
-    np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-13)
-    assert (p >= 0).all()
-    check_untouched(stack, f, read={"g", "t"}, written={"p", "p_old"})
 
 
 def test_crop_from_padded(taichi_cpu, serial):
@@ -159,78 +145,133 @@ def test_gap_from_padded(fields, dtype, serial):
     check_untouched(stack, f, read={"h", "p"}, written={"u", "g"})
 
 
-@pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_shift_norm_mask(fields, dtype, serial):
-    f = fields
-    stack = stacked(f, "g", "p")
-    out = np.full(f["g"].shape, np.nan, dtype=dtype)
-    part = partial_for(f["g"].shape)
-    projection.shift_norm_mask(stack, 0.3, out, part, serial)
-    g_ref, out_ref, sums = twin.shift_norm_mask(f["g"], f["p"], 0.3)
-    np.testing.assert_allclose(stack[projection.GAP], g_ref, atol=1e-15)
-    # float32 output: the rounding of float64 to float32, no more.
-    np.testing.assert_allclose(out, out_ref, rtol=np.finfo(dtype).eps, atol=0)
-    np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13, atol=1e-14)
-    check_untouched(stack, f, read={"p"}, written={"g"})
-
-
-def test_step_dots_from_padded(fields, serial):
-    f = fields
-    padded = padded_of(f["r"], 3)
-    stack = stacked(f, "t", "g", "p")
-    part = partial_for(f["r"].shape)
-    projection.step_dots_from_padded(padded, 0.5, stack, part, serial)
-    r_ref, sums = twin.step_dots_from_padded(padded, 0.5, f["t"], f["g"], f["p"])
-    np.testing.assert_allclose(stack[projection.K_DIRECTION], r_ref, rtol=1e-15)
-    np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-12, atol=1e-14)
-    check_untouched(stack, f, read={"t", "g", "p"}, written={"r"})
-
-
-@pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_contact_sums_from_padded(fields, dtype, serial):
-    f = fields
-    padded = padded_of(f["r"], 5, dtype)
-    part = partial_for(f["r"].shape)
-    stack = stacked(f, "p", "g")  # the solver passes these two as (ny, nx) views of its stack
-    projection.contact_sums_from_padded(padded, 2.0, stack[projection.P], stack[projection.GAP], part, serial)
-    sums = twin.contact_sums_from_padded(padded.astype(np.float64), 2.0, f["p"], f["g"])
-    np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-12, atol=1e-14)
-
-
-@pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_direction_from_padded(fields, dtype, serial):
-    f = fields
-    padded = padded_of(f["r"], 5, dtype)
-    stack = stacked(f, "p", "t")
-    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
-    projection.direction_from_padded(padded, 2.0, 0.2, stack, 0.7, copy, serial)
-    ref = twin.direction_from_padded(padded.astype(np.float64), 2.0, 0.2, f["p"], f["t"], 0.7)
-    np.testing.assert_allclose(stack[projection.DIRECTION], ref, rtol=1e-15, atol=1e-15)
-    np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
-    check_untouched(stack, f, read={"p"}, written={"t"})
-
-
-@pytest.mark.parametrize("move_u", [0, 1, 2])
-def test_rescale_and_change(fields, move_u, serial):
-    f = fields
-    read = {"p_old", "u", "r", "h"} if move_u else {"p_old"}  # with move_u = 0 only p and p_old are read
-    stack = stacked(f, "p", *read)
-    correction = padded_of(f["t"], 3, np.float32)
-    part = partial_for(f["p"].shape)
-    projection.rescale_and_change(stack, 1.5, 0.3, move_u, correction, 0.5, 0.25, part, serial)
-    q, u_ref, g_ref, sums = twin.rescale_and_change(
-        f["p"], f["p_old"], 1.5, f["u"], f["r"], 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25
-    )
-    np.testing.assert_allclose(stack[projection.P], q, atol=1e-15)
-    np.testing.assert_allclose(part.sum(axis=0), sums, rtol=1e-13, atol=1e-14)
-    if move_u:
-        np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-14, atol=1e-15)
-        np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-14, atol=1e-15)
-    check_untouched(stack, f, read=read - {"u"}, written={"p", "u", "g"} if move_u else {"p"})
-
-
 def test_crop_from_padded_reads_float32(taichi_cpu, serial):
     big = np.random.default_rng(6).normal(size=(4, 9)).astype(np.float32)
     dst = np.empty((4, 6))
     crop_from_padded(big, dst, 2.5, serial)
     np.testing.assert_allclose(dst, 2.5 * big[:, :6].astype(np.float64), rtol=1e-15)
+
+
+def test_scalar_columns_are_distinct(taichi_cpu):
+    assert sorted(SCALAR.values()) == list(range(projection.N_SCALARS))
+    assert projection.N_SCALARS >= 4  # the rows' partial sums use columns 0..3
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("load_control", [1.0, 0.0])
+def test_gap_mask_from_padded(fields, dtype, load_control, serial):
+    f = fields
+    padded = padded_of(f["u"], 4, dtype)
+    stack = stacked(f, "h", "p")
+    out = np.full(f["p"].shape, np.nan, dtype=dtype)
+    inputs = {"LOAD_CONTROL": load_control}
+    sums = sums_for(f["p"].shape, **inputs)
+    projection.gap_mask_from_padded(padded, 1.5, stack, 0.25, out, sums, serial)
+    u_ref, g_ref, out_ref, scalars = twin.gap_mask_from_padded(
+        padded.astype(np.float64), 1.5, f["h"], f["p"], 0.25, load_control)
+    assert (scalars["SHIFT"] != 0.0) == bool(load_control)  # the shift is applied only under load control
+    np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(out, out_ref, rtol=np.finfo(dtype).eps, atol=1e-15)
+    check_scalars(sums, scalars, inputs)
+    check_untouched(stack, f, read={"h", "p"}, written={"u", "g"})
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("conjugate", [1.0, 0.0])
+def test_update_direction(fields, dtype, conjugate, serial):
+    f = fields
+    stack = stacked(f, "g", "p", "t")
+    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
+    inputs = {"GAP_NORM": 2.1, "G_OLD": 3.0, "CONJUGATE": conjugate}
+    sums = sums_for(f["p"].shape, **inputs)
+    projection.update_direction(stack, copy, sums, serial)
+    scalars = twin.conjugate_beta(2.1, 3.0, conjugate)
+    ref = twin.update_direction(f["g"], f["p"], f["t"], scalars["BETA"])
+    np.testing.assert_allclose(stack[projection.DIRECTION], ref, atol=1e-15)
+    np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
+    check_scalars(sums, scalars, inputs)
+    check_untouched(stack, f, read={"g", "p"}, written={"t"})
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("load_control, conjugate", [(1.0, 1.0), (0.0, 0.0)])
+def test_direction_from_padded(fields, dtype, load_control, conjugate, serial):
+    f = fields
+    padded = padded_of(f["r"], 5, dtype)
+    stack = stacked(f, "p", "g", "t")
+    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
+    n_contact = float(np.count_nonzero(f["p"] > 0))
+    inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "SUM_G": 0.3, "G_OLD": 3.0, "CONJUGATE": conjugate}
+    sums = sums_for(f["p"].shape, **inputs)
+    projection.direction_from_padded(padded, 2.0, stack, stack[projection.P], stack[projection.GAP], copy, sums, serial)
+    ref, scalars = twin.preconditioned_direction(
+        padded.astype(np.float64), 2.0, f["p"], f["g"], f["t"], n_contact, 0.3, 3.0, conjugate, load_control)
+    np.testing.assert_allclose(stack[projection.DIRECTION], ref, rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=1e-14)
+    check_scalars(sums, scalars, inputs, rtol=1e-12)
+    check_untouched(stack, f, read={"p", "g"}, written={"t"})
+
+
+@pytest.mark.parametrize("load_control", [1.0, 0.0])
+def test_step_and_project(fields, load_control, serial):
+    # The solver's first direction t = g on the contact set (0 off it), so that g·t > 0 and τ > 0,
+    # and r = K t of a positive operator, here r = 2 t (padded holds r / 0.5), so that t·Kt > 0.
+    f = dict(fields, t=np.where(fields["p"] > 0, fields["g"], 0.0))
+    padded = padded_of(4.0 * f["t"], 3)
+    stack = stacked(f, "p", "g", "t")
+    delta = np.full(f["p"].shape, np.nan)
+    n_contact = float(np.count_nonzero(f["p"] > 0))
+    inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact}
+    sums = sums_for(f["p"].shape, **inputs)
+    projection.step_and_project(padded, 0.5, stack, delta, sums, serial)
+    r_ref, new, old, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"], f["t"], n_contact,
+                                                                 load_control)
+    assert new is not None and scalars["TAU"] > 0  # the step was taken
+    np.testing.assert_allclose(stack[projection.K_DIRECTION], r_ref, rtol=1e-15)
+    np.testing.assert_allclose(stack[projection.P], new, rtol=1e-12, atol=1e-14)
+    np.testing.assert_array_equal(stack[projection.P_OLD], old)
+    np.testing.assert_allclose(delta, delta_ref, rtol=1e-12, atol=1e-14)
+    assert np.count_nonzero(delta) == scalars["N_OVERLAP"] + scalars["N_CLIPPED"]  # only those points depart
+    check_scalars(sums, scalars, inputs, rtol=1e-12)
+    assert (stack[projection.P] >= 0).all()
+    check_untouched(stack, f, read={"g", "t"}, written={"p", "p_old", "r"})
+
+
+def test_step_and_project_without_descent_leaves_p(fields, serial):
+    """A direction with t·Kt <= 0 (here K t = −t) gives no step: p, p_old and δ are not written."""
+    f = fields
+    padded = padded_of(-f["t"], 3)
+    stack = stacked(f, "p", "g", "t")
+    delta = np.full(f["p"].shape, np.nan)
+    inputs = {"LOAD_CONTROL": 0.0, "N_CONTACT": float(np.count_nonzero(f["p"] > 0))}
+    sums = sums_for(f["p"].shape, **inputs)
+    projection.step_and_project(padded, 1.0, stack, delta, sums, serial)
+    assert sums[-1, projection.DENOMINATOR] <= 0.0
+    check_scalars(sums, {"DENOMINATOR": sums[-1, projection.DENOMINATOR], "TAU": 0.0}, inputs)
+    assert np.isnan(delta).all()
+    check_untouched(stack, f, read={"p", "g", "t"}, written={"r"})
+
+
+@pytest.mark.parametrize("move_u", [0, 1, 2])
+def test_rescale_and_mask(fields, move_u, serial):
+    f = fields
+    read = {"p_old", "u", "r", "h"} if move_u else {"p_old"}  # with move_u = 0 only p and p_old are read
+    stack = stacked(f, "p", *read)
+    correction = padded_of(f["t"], 3, np.float32)
+    out = np.full(f["p"].shape, np.nan)
+    inputs = {"TAU": 0.3, "LOAD_CONTROL": 1.0}
+    sums = sums_for(f["p"].shape, **inputs)
+    projection.rescale_and_mask(stack, 1.5, move_u, correction, 0.5, 0.25, out, sums, serial)
+    q, u_ref, g_ref, out_ref, scalars = twin.rescale_and_mask(
+        f["p"], f["p_old"], 1.5, f["u"], f["r"], 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25, 1.0
+    )
+    np.testing.assert_allclose(stack[projection.P], q, atol=1e-15)
+    check_scalars(sums, scalars, inputs)
+    if move_u:
+        np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-14, atol=1e-15)
+        np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-14, atol=1e-14)
+        np.testing.assert_allclose(out, out_ref, rtol=1e-14, atol=1e-14)
+    else:
+        assert np.isnan(out).all()
+    check_untouched(stack, f, read=read - {"u"}, written={"p", "u", "g"} if move_u else {"p"})

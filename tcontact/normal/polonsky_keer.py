@@ -10,7 +10,9 @@ control, removal of the mean) instead of g; β = (z·g)/(z_old·g_old), τ = (g�
 
 All element-wise and reduction work runs in Taichi kernels (``tcontact.kernels.projection``);
 the transforms in :class:`tcontact.halfspace.convolution.DCFFTConvolution`. One iteration is
-6 kernel launches and 2 transform pairs in the search precision (K⁻¹ g of the preconditioner
+3 kernel launches (4 when u = K p is transformed afresh; each kernel also adds up its own sums
+and computes the scalars from them, stored in the last row of ``sums``: the shift, β, τ) and
+2 transform pairs in the search precision (K⁻¹ g of the preconditioner
 and K t for the step; float32 under the default "fft32"), plus a third, K δ in the same
 precision, after an iteration in which a point left or entered the contact set (δ: the
 departure of those points from the plain step p − τ t). The displacement u = K p itself is
@@ -117,17 +119,19 @@ class ConstrainedCG:
         # The one input buffer of the search transforms, in their precision: the masked gap,
         # then the direction t, then the departure δ of the projection (see step).
         self.work = np.empty(shape, dtype=search_dtype)
-        # Row partial sums (see kernels.projection); summed here in a fixed order.
-        self.partial = np.zeros((shape[0], 4))
+        # Row partial sums (ny rows) and, in the last row, the scalars the kernels reduce them to
+        # in a fixed order and use (columns named in kernels.projection).
+        self.sums = np.zeros((shape[0] + 1, projection.N_SCALARS))
+        self.scalars = self.sums[-1]
+        self.scalars[projection.LOAD_CONTROL] = 1.0 if self.load_control else 0.0
+        self.scalars[projection.G_OLD] = 1.0
         # Serial kernel loops where the parallel-for machinery costs more than the loop
         # (``serial`` None: the backend's policy for this size).
         self.serial = backend.serial_loops_for(h.size) if serial is None else bool(serial)
         self.offset = 0.0 if self.load_control else float(approach)
-        self.g_old = 1.0
-        self.conjugate = False
-        # (Σ_c g, |c|) when u and g = u + h − offset are current (computed in place by the
-        # previous iteration), else None: the next iteration computes u = K p.
-        self.gap_sums: tuple[float, float] | None = None
+        # True when u, the shifted gap g and its masked copy in ``work`` are current (computed
+        # in place by the previous iteration), else the next iteration computes u = K p.
+        self.gap_current = False
         self.since_refresh = 0
         self.iteration = 0
         self.residual = math.inf
@@ -136,53 +140,39 @@ class ConstrainedCG:
         self.active_history: list[int] = []
         self.force_error_history: list[float] = []
 
-    def _gap_on_contact(self) -> tuple[float, float] | None:
-        """Centre g = K p + h − offset on the contact set (load control); (n_contact, Σ_c g) or None."""
-        if self.gap_sums is None:
-            padded = self.conv.padded_product(self.p)
-            projection.gap_from_padded(padded, self.conv.scale, self.fields, self.offset, self.partial, self.serial)
-            self.since_refresh = 0
-            sum_g, n_contact = self.partial[:, :2].sum(axis=0)
-        else:
-            sum_g, n_contact = self.gap_sums
-        if n_contact == 0.0:
+    @property
+    def gap_sums(self) -> tuple[float, float] | None:
+        """(Σ_c g, |c|) of g = u + h − offset before its shift when u and g are current, else None."""
+        if not self.gap_current:
             return None
-        shift = sum_g / n_contact if self.load_control else 0.0
-        if self.precondition:
-            projection.shift_norm_mask(self.fields, shift, self.work, self.partial, self.serial)
-        else:
-            projection.shift_and_norm(self.fields, shift, self.partial, self.serial)
-        return n_contact, self.partial[:, 1].sum()
+        return float(self.scalars[projection.RAW_SUM_G]), float(self.scalars[projection.N_CONTACT])
 
-    def _direction(self, n_contact: float, sum_g: float) -> float:
-        """Update the search direction t in place (and its copy in ``work``); return the residual norm.
+    def _gap_on_contact(self) -> bool:
+        """Centre g = K p + h − offset on the contact set (load control) and mask it into ``work``; False if |c| = 0."""
+        if not self.gap_current:
+            padded = self.conv.padded_product(self.p)
+            projection.gap_mask_from_padded(padded, self.conv.scale, self.fields, self.offset, self.work, self.sums,
+                                            self.serial)
+            self.since_refresh = 0
+        return self.scalars[projection.N_CONTACT] > 0.0
+
+    def _direction(self) -> None:
+        """Update the search direction t in place (and its copy in ``work``); the kernel computes β and G_NORM.
 
         With the preconditioner z = P(K⁻¹ P g − mean) enters t = z + β t directly; its norm
         Σ_c z·g = Σ_c (K⁻¹Pg)·g − shift·Σ_c g follows from the sums of the same pass.
         """
-        g_norm = self.partial[:, 0].sum()
-        beta = 0.0
         if self.precondition:
             padded = self.conv.padded_product(self.work, inverse=True)
-            scale = 1.0 / self.conv.scale
-            projection.contact_sums_from_padded(padded, scale, self.p, self.g, self.partial, self.serial)
-            sum_z, sum_zg = self.partial[:, :2].sum(axis=0)
-            z_shift = sum_z / n_contact if self.load_control else 0.0
-            g_norm = sum_zg - z_shift * sum_g
-            beta = g_norm / self.g_old if self.conjugate else 0.0
-            projection.direction_from_padded(padded, scale, z_shift, self.fields, beta, self.work, self.serial)
+            projection.direction_from_padded(padded, 1.0 / self.conv.scale, self.fields, self.p, self.g, self.work,
+                                             self.sums, self.serial)
         else:
-            beta = g_norm / self.g_old if self.conjugate else 0.0
-            projection.update_direction(self.fields, beta, self.work, self.serial)
-        self.g_old = g_norm
-        return g_norm
+            projection.update_direction(self.fields, self.work, self.sums, self.serial)
 
-    def _update_pressure(self, tau: float) -> tuple[float, float] | None:
-        """Step, project, re-enter, rescale, move u; return (force error, change) or None if the force vanished."""
-        projection.update_pressure(self.fields, tau, self.work, self.partial, self.serial)
-        sum_p, n_overlap, n_active, n_clipped = self.partial.sum(axis=0)
+    def _rescale(self) -> tuple[float, float] | None:
+        """Rescale p to the load, move u and g; return (force error, change) or None if the force vanished."""
+        sum_p, n_overlap, n_active, n_clipped = self.scalars[projection.SUM_P:projection.N_CLIPPED + 1].tolist()
         force = sum_p * self.cell_area
-        self.conjugate = n_overlap == 0.0
         if force <= 0.0:
             return None
         if self.load_control:
@@ -202,31 +192,27 @@ class ConstrainedCG:
             move_u = 1
             if n_overlap + n_clipped > 0.0:
                 move_u, correction, weight = 2, self.conv.padded_product(self.work), self.conv.scale
-        projection.rescale_and_change(self.fields, scale, tau, move_u, correction, weight, self.offset, self.partial,
-                                      self.serial)
-        change, total, sum_g, n_contact = self.partial.sum(axis=0)
-        self.gap_sums = (sum_g, n_contact) if move_u else None
+        projection.rescale_and_mask(self.fields, scale, move_u, correction, weight, self.offset, self.work, self.sums,
+                                    self.serial)
+        change, total = self.scalars[projection.CHANGE:projection.TOTAL + 1].tolist()
+        self.gap_current = move_u > 0
         self.active_history.append(int(n_active))
         return force_error, change / total if total > 0 else math.inf
 
     def step(self) -> bool:
         """One iteration; True when the solve has ended (see ``converged``)."""
         self.iteration += 1
-        contact = self._gap_on_contact()
-        if contact is None:
+        if not self._gap_on_contact():
             return True
-        n_contact, sum_g = contact
-        g_norm = self._direction(n_contact, sum_g)
+        self._direction()
         padded = self.conv.padded_product(self.work)
-        projection.step_dots_from_padded(padded, self.conv.scale, self.fields, self.partial, self.serial)
-        sum_r, sum_rt, sum_t, sum_gt = self.partial.sum(axis=0)
-        denominator = sum_rt - (sum_r / n_contact) * sum_t if self.load_control else sum_rt
-        if not denominator > 0.0:
-            # t vanished on the contact set: the iterate is stationary.
-            self.converged = bool(g_norm <= 0.0)
+        projection.step_and_project(padded, self.conv.scale, self.fields, self.work, self.sums, self.serial)
+        if not self.scalars[projection.DENOMINATOR] > 0.0:
+            # t vanished on the contact set: the iterate is stationary (the kernel left p as it was).
+            self.converged = bool(self.scalars[projection.G_NORM] <= 0.0)
             self.residual = 0.0 if self.converged else self.residual
             return True
-        updated = self._update_pressure(sum_gt / denominator)
+        updated = self._rescale()
         if updated is None:
             return True
         force_error, self.residual = updated
@@ -238,8 +224,8 @@ class ConstrainedCG:
     def outcome(self) -> Outcome:
         """Final deformed gap (ny, nx) [m] for the final pressure (u = K p in float64), and the record."""
         padded = self.conv.padded_product(self.p)
-        projection.gap_from_padded(padded, self.conv.scale, self.fields, 0.0, self.partial, self.serial)
-        sum_g, n_contact = self.partial[:, :2].sum(axis=0)
+        projection.gap_from_padded(padded, self.conv.scale, self.fields, 0.0, self.sums, self.serial)
+        sum_g, n_contact = self.sums[:-1, :2].sum(axis=0)
         if self.load_control:
             final_approach = sum_g / n_contact if n_contact else math.nan
         else:
