@@ -99,7 +99,6 @@ TOTAL = 18
 N_SCALARS = 19
 
 FIELDS = ti.types.ndarray(dtype=REAL, ndim=3)
-FIELD = ti.types.ndarray(dtype=REAL, ndim=2)
 SUMS = ti.types.ndarray(dtype=REAL, ndim=2)
 ANY = ti.types.ndarray(ndim=2)
 
@@ -239,15 +238,15 @@ def update_direction(fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.templat
 
 
 @ti.func
-def z_sums_row(padded: ti.template(), scale: REAL, p: ti.template(), g: ti.template(), sums: ti.template(), iy):
+def z_sums_row(padded: ti.template(), scale: REAL, fields: ti.template(), sums: ti.template(), iy):
     """Row iy, z = scale · padded (cropped), over the contact set: sums[iy]: [0] Σ z, [1] Σ z·g."""
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
-    for ix in range(p.shape[1]):
-        if p[iy, ix] > 0.0:
+    for ix in range(fields.shape[2]):
+        if fields[P, iy, ix] > 0.0:
             zk = scale * padded[iy, ix]
             s0 += zk
-            s1 += zk * g[iy, ix]
+            s1 += zk * fields[GAP, iy, ix]
     sums[iy, 0] = s0
     sums[iy, 1] = s1
 
@@ -266,21 +265,19 @@ def preconditioned_beta(sums: ti.template()):
 
 
 @ti.kernel
-def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, p: FIELD, g: FIELD, t_copy: ANY, sums: SUMS,
-                          serial: ti.template()):
+def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.template()):
     """With the preconditioner: DIRECTION t = z + β t on the contact set, 0 elsewhere, z = P(scale · padded − Z_SHIFT).
 
     ``padded`` holds K⁻¹ of the masked gap; the sums of z and z·g over the contact set give
     Z_SHIFT, G_NORM = Σ_c z·g (z with its mean removed) and β (``preconditioned_beta``) before
     t is updated; ``t_copy`` = t in its own precision. The preconditioned gap z is never stored.
-    ``p`` and ``g`` are the (ny, nx) views ``fields[P]`` and ``fields[GAP]``: reading them from
-    the stack lets LLVM vectorize the masked sums under Taichi's fast math, which reorders them
-    (measured: the rows' sums 1 ulp apart, the solution of the fft32 iteration then 1e-10 p_max
-    away from the sequential order's).
+    Under Taichi's fast math LLVM may vectorize the masked sums of a row (and contract z·g into
+    FMAs), which changes their last bits against a sequential sum: the same for every thread
+    count and loop mode, since each row is still summed by one thread in one compiled order.
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
-        z_sums_row(padded, scale, p, g, sums, iy)
+        z_sums_row(padded, scale, fields, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
         preconditioned_beta(sums)

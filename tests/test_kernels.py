@@ -204,7 +204,7 @@ def test_direction_from_padded(fields, dtype, load_control, conjugate, serial):
     n_contact = float(np.count_nonzero(f["p"] > 0))
     inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "SUM_G": 0.3, "G_OLD": 3.0, "CONJUGATE": conjugate}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.direction_from_padded(padded, 2.0, stack, stack[projection.P], stack[projection.GAP], copy, sums, serial)
+    projection.direction_from_padded(padded, 2.0, stack, copy, sums, serial)
     ref, scalars = twin.preconditioned_direction(
         padded.astype(np.float64), 2.0, f["p"], f["g"], f["t"], n_contact, 0.3, 3.0, conjugate, load_control)
     np.testing.assert_allclose(stack[projection.DIRECTION], ref, rtol=1e-13, atol=1e-14)

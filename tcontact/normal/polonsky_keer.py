@@ -164,8 +164,8 @@ class ConstrainedCG:
         """
         if self.precondition:
             padded = self.conv.padded_product(self.work, inverse=True)
-            projection.direction_from_padded(padded, 1.0 / self.conv.scale, self.fields, self.p, self.g, self.work,
-                                             self.sums, self.serial)
+            projection.direction_from_padded(padded, 1.0 / self.conv.scale, self.fields, self.work, self.sums,
+                                             self.serial)
         else:
             projection.update_direction(self.fields, self.work, self.sums, self.serial)
 
