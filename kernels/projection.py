@@ -20,9 +20,10 @@ loop uses (the shift of the gap, β, τ). Top-level loops of one kernel run one 
 reduce and then use the result; the caller reads the few scalars it needs from the last row.
 That avoids contended atomics (measured 10–100× slower than ``np.dot`` here) and makes
 every sum independent of thread scheduling, so results are bit-for-bit reproducible. One
-iteration of the solver is 3 launches (``direction_from_padded`` or ``update_direction``,
-``step_and_project``, ``rescale_and_mask``), 4 where u = K p is transformed afresh
-(``gap_mask_from_padded``): a launch costs more than a pass over a small grid. The scalar
+iteration of the solver is 2 launches (``direction_from_padded`` or ``update_direction``, then
+``step_and_project``, which also rescales p and moves u and g), 3 after a step that clipped or
+re-entered a point (``rescale_and_mask`` after the transform K δ), one more where u = K p is
+transformed afresh (``gap_mask_from_padded``): a launch costs more than a pass over a small grid. The scalar
 formulas in the kernels are compiled with Taichi's fast math (FMA contraction), so they may
 differ from the same formula in Python in the last bit.
 
@@ -95,8 +96,16 @@ N_CLIPPED = 16
 #: Of the rescale: Σ|p − p_old| and Σ p.
 CHANGE = 17
 TOTAL = 18
+#: Inputs under load control: the load [N] and the cell area [m²].
+LOAD = 19
+CELL_AREA = 20
+#: The factor of the rescale: LOAD / (SUM_P · CELL_AREA) under load control, else 1.
+SCALE = 21
+#: 1 when ``step_and_project`` also rescaled p (and moved u and g): no point departed from the
+#: plain step, or u is left for a fresh K p; 0 when the caller must rescale (``rescale_and_mask``).
+RESCALED = 22
 #: Number of scalar columns: the second axis of ``sums`` (>= the 4 columns of the row sums).
-N_SCALARS = 19
+N_SCALARS = 23
 
 FIELDS = ti.types.ndarray(dtype=REAL, ndim=3)
 SUMS = ti.types.ndarray(dtype=REAL, ndim=2)
@@ -367,43 +376,6 @@ def update_pressure_row(fields: ti.template(), tau: REAL, delta: ti.template(), 
 
 
 @ti.func
-def step_counts(sums: ti.template()):
-    """SUM_P, N_OVERLAP, N_ACTIVE, N_CLIPPED from the rows of ``update_pressure_row``; CONJUGATE = (no overlap)."""
-    ny = sums.shape[0] - 1
-    for j in ti.static(range(4)):
-        sums[ny, SUM_P + j] = add_rows(sums, j)
-    sums[ny, CONJUGATE] = ti.select(sums[ny, N_OVERLAP] == 0.0, 1.0, 0.0)
-
-
-@ti.kernel
-def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums: SUMS, serial: ti.template()):
-    """r = K t from the padded product, the step length τ, then step, projection and re-entry of p, in one launch.
-
-    K_DIRECTION r = scale · padded (cropped); DENOMINATOR and TAU (``step_length``); if the
-    denominator is > 0 (else nothing more is written): P_OLD = p; on the contact set
-    p = max(p − τ t, 0); where p was 0 and the gap is negative (overlap), p = −τ g re-enters
-    the set. ``delta`` = p − (p_old − τ t), the departure from the plain step (nonzero only
-    where a point was clipped or re-entered; t is 0 off the set). Scalars SUM_P, N_OVERLAP,
-    N_ACTIVE, N_CLIPPED and CONJUGATE (``step_counts``).
-    """
-    ti.loop_config(serialize=serial)
-    for iy in range(fields.shape[1]):
-        step_dots_row(padded, scale, fields, sums, iy)
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        step_length(sums)
-    ti.loop_config(serialize=serial)
-    for iy in range(fields.shape[1]):
-        ny = sums.shape[0] - 1
-        if sums[ny, DENOMINATOR] > 0.0:
-            update_pressure_row(fields, sums[ny, TAU], delta, sums, iy)
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        if sums[sums.shape[0] - 1, DENOMINATOR] > 0.0:
-            step_counts(sums)
-
-
-@ti.func
 def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, correction: ti.template(),
                 weight: REAL, offset: REAL, sums: ti.template(), iy):
     """Row iy of ``rescale_and_mask``'s first pass; sums[iy]: [0] Σ|p − p_old|, [1] Σ p, [2] Σ_c g, [3] |c| (0, 0 with move_u = 0)."""
@@ -443,12 +415,84 @@ def change_and_shift(sums: ti.template(), move_u: ti.i32):
         gap_shift(sums, 2)
 
 
+@ti.func
+def step_counts(sums: ti.template(), refresh: ti.i32):
+    """SUM_P, N_OVERLAP, N_ACTIVE, N_CLIPPED from the rows of ``update_pressure_row``; CONJUGATE = (no overlap); SCALE; RESCALED.
+
+    RESCALED = 1 where Σ p > 0 and either no point departed from the plain step (u moves
+    without K δ) or ``refresh`` (u is left for a fresh K p): the rescale needs no transform.
+    """
+    ny = sums.shape[0] - 1
+    for j in ti.static(range(4)):
+        sums[ny, SUM_P + j] = add_rows(sums, j)
+    sums[ny, CONJUGATE] = ti.select(sums[ny, N_OVERLAP] == 0.0, 1.0, 0.0)
+    sum_p = sums[ny, SUM_P]
+    scale = ti.cast(1.0, REAL)
+    if sums[ny, LOAD_CONTROL] > 0.0 and sum_p > 0.0:
+        scale = sums[ny, LOAD] / (sum_p * sums[ny, CELL_AREA])
+    sums[ny, SCALE] = scale
+    rescaled = ti.cast(0.0, REAL)
+    if sum_p > 0.0 and (refresh > 0 or sums[ny, N_OVERLAP] + sums[ny, N_CLIPPED] == 0.0):
+        rescaled = 1.0
+    sums[ny, RESCALED] = rescaled
+
+
+@ti.kernel
+def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums: SUMS, refresh: ti.i32, offset: REAL,
+                     serial: ti.template()):
+    """r = K t from the padded product, the step length τ, step, projection and re-entry of p, and the rescale where it needs no transform.
+
+    K_DIRECTION r = scale · padded (cropped); DENOMINATOR and TAU (``step_length``); if the
+    denominator is > 0 (else nothing more is written, RESCALED = 0): P_OLD = p; on the contact
+    set p = max(p − τ t, 0); where p was 0 and the gap is negative (overlap), p = −τ g re-enters
+    the set. ``delta`` = p − (p_old − τ t), the departure from the plain step (nonzero only
+    where a point was clipped or re-entered; t is 0 off the set). Scalars SUM_P, N_OVERLAP,
+    N_ACTIVE, N_CLIPPED, CONJUGATE, SCALE and RESCALED (``step_counts``). Where RESCALED, the
+    rescale of ``rescale_and_mask`` follows in the same launch, with move_u = 0 if ``refresh``
+    (u and g are left for a fresh K p) and 1 otherwise (then ``delta``, all zeros, receives
+    the masked gap as ``out``).
+    """
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        step_dots_row(padded, scale, fields, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        step_length(sums)
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        ny = sums.shape[0] - 1
+        if sums[ny, DENOMINATOR] > 0.0:
+            update_pressure_row(fields, sums[ny, TAU], delta, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        sums[sums.shape[0] - 1, RESCALED] = 0.0
+        if sums[sums.shape[0] - 1, DENOMINATOR] > 0.0:
+            step_counts(sums, refresh)
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        ny = sums.shape[0] - 1
+        if sums[ny, RESCALED] > 0.0:
+            rescale_row(fields, sums[ny, SCALE], sums[ny, TAU], 1 - refresh, delta, 0.0, offset, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        if sums[sums.shape[0] - 1, RESCALED] > 0.0:
+            change_and_shift(sums, 1 - refresh)
+    ti.loop_config(serialize=serial)
+    for iy in range(fields.shape[1]):
+        if sums[sums.shape[0] - 1, RESCALED] > 0.0 and refresh == 0:
+            mask_row(fields, delta, sums, iy)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        if sums[sums.shape[0] - 1, RESCALED] > 0.0 and refresh == 0:
+            mask_norms(sums)
+
+
 @ti.kernel
 def rescale_and_mask(
-    fields: FIELDS, scale: REAL, move_u: ti.i32, correction: ANY, weight: REAL, offset: REAL, out: ANY,
-    sums: SUMS, serial: ti.template(),
+    fields: FIELDS, move_u: ti.i32, correction: ANY, weight: REAL, offset: REAL, out: ANY, sums: SUMS,
+    serial: ti.template(),
 ):
-    """p *= scale; scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and g, shifted and masked.
+    """p *= SCALE (the scalar); scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and g, shifted and masked.
 
     move_u = 1: u = scale·(u − τ r), the displacement of p = scale·(p − τ t) (r = K t, slot
     K_DIRECTION, τ the scalar TAU); move_u = 2: u = scale·(u − τ r + weight · correction), where
@@ -461,7 +505,8 @@ def rescale_and_mask(
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
-        rescale_row(fields, scale, sums[sums.shape[0] - 1, TAU], move_u, correction, weight, offset, sums, iy)
+        ny = sums.shape[0] - 1
+        rescale_row(fields, sums[ny, SCALE], sums[ny, TAU], move_u, correction, weight, offset, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
         change_and_shift(sums, move_u)

@@ -10,8 +10,9 @@ control, removal of the mean) instead of g; β = (z·g)/(z_old·g_old), τ = (g�
 
 All element-wise and reduction work runs in Taichi kernels (``tcontact.kernels.projection``);
 the transforms in :class:`tcontact.halfspace.convolution.DCFFTConvolution`. One iteration is
-3 kernel launches (4 when u = K p is transformed afresh; each kernel also adds up its own sums
-and computes the scalars from them, stored in the last row of ``sums``: the shift, β, τ) and
+2 kernel launches, 3 after a step that clipped or re-entered a point, one more where u = K p
+is transformed afresh (each kernel also adds up its own sums and computes the scalars from
+them, stored in the last row of ``sums``: the shift, β, τ, the rescale factor), and
 2 transform pairs in the search precision (K⁻¹ g of the preconditioner
 and K t for the step; float32 under the default "fft32"), plus a third, K δ in the same
 precision, after an iteration in which a point left or entered the contact set (δ: the
@@ -125,6 +126,8 @@ class ConstrainedCG:
         self.scalars = self.sums[-1]
         self.scalars[projection.LOAD_CONTROL] = 1.0 if self.load_control else 0.0
         self.scalars[projection.G_OLD] = 1.0
+        self.scalars[projection.LOAD] = load if self.load_control else 0.0
+        self.scalars[projection.CELL_AREA] = cell_area
         # Serial kernel loops where the parallel-for machinery costs more than the loop
         # (``serial`` None: the backend's policy for this size).
         self.serial = backend.serial_loops_for(h.size) if serial is None else bool(serial)
@@ -170,32 +173,28 @@ class ConstrainedCG:
             projection.update_direction(self.fields, self.work, self.sums, self.serial)
 
     def _rescale(self) -> tuple[float, float] | None:
-        """Rescale p to the load, move u and g; return (force error, change) or None if the force vanished."""
-        sum_p, n_overlap, n_active, n_clipped = self.scalars[projection.SUM_P:projection.N_CLIPPED + 1].tolist()
+        """Finish the rescale of p to the load and the move of u and g; return (force error, change) or None if the force vanished.
+
+        p = scale·(p − τ t + δ) with δ nonzero only where a point was clipped or re-entered, so
+        u = scale·(u − τ K t + K δ) follows without the transform of u = K p (K δ in the search
+        precision: δ is a small part of p); a full u = K p every REFRESH_EVERY iterations bounds
+        the round-off of the updates. ``step_and_project`` has done the rescale already unless
+        K δ is needed (RESCALED = 0): then it is done here, with that one transform.
+        """
+        sum_p, n_active, rescaled = self.scalars[[projection.SUM_P, projection.N_ACTIVE, projection.RESCALED]].tolist()
         force = sum_p * self.cell_area
         if force <= 0.0:
             return None
-        if self.load_control:
-            scale = self.load / force
-            force_error = (force - self.load) / self.load
-        else:
-            scale = 1.0
-            force_error = 0.0
-        # p = scale·(p − τ t + δ) with δ nonzero only where a point was clipped or re-entered,
-        # so u = scale·(u − τ K t + K δ) follows without the transform of u = K p (K δ in the
-        # search precision: δ is a small part of p); a full u = K p every REFRESH_EVERY
-        # iterations bounds the round-off of the updates.
+        force_error = (force - self.load) / self.load if self.load_control else 0.0
         self.since_refresh += 1
-        # ``correction`` is read only with move_u = 2; otherwise ``work`` (same dtype: one compiled instance) stands in.
-        move_u, correction, weight = 0, self.work, 0.0
-        if self.since_refresh < REFRESH_EVERY:
-            move_u = 1
-            if n_overlap + n_clipped > 0.0:
-                move_u, correction, weight = 2, self.conv.padded_product(self.work), self.conv.scale
-        projection.rescale_and_mask(self.fields, scale, move_u, correction, weight, self.offset, self.work, self.sums,
-                                    self.serial)
+        if rescaled:
+            self.gap_current = self.since_refresh < REFRESH_EVERY
+        else:
+            correction = self.conv.padded_product(self.work)
+            projection.rescale_and_mask(self.fields, 2, correction, self.conv.scale, self.offset, self.work, self.sums,
+                                        self.serial)
+            self.gap_current = True
         change, total = self.scalars[projection.CHANGE:projection.TOTAL + 1].tolist()
-        self.gap_current = move_u > 0
         self.active_history.append(int(n_active))
         return force_error, change / total if total > 0 else math.inf
 
@@ -206,7 +205,9 @@ class ConstrainedCG:
             return True
         self._direction()
         padded = self.conv.padded_product(self.work)
-        projection.step_and_project(padded, self.conv.scale, self.fields, self.work, self.sums, self.serial)
+        refresh = int(self.since_refresh + 1 >= REFRESH_EVERY)  # this step leaves u for a fresh K p
+        projection.step_and_project(padded, self.conv.scale, self.fields, self.work, self.sums, refresh, self.offset,
+                                    self.serial)
         if not self.scalars[projection.DENOMINATOR] > 0.0:
             # t vanished on the contact set: the iterate is stationary (the kernel left p as it was).
             self.converged = bool(self.scalars[projection.G_NORM] <= 0.0)
