@@ -17,6 +17,14 @@ FIELD = ti.types.ndarray(dtype=REAL, ndim=2)
 LINE = ti.types.ndarray(dtype=REAL, ndim=1)
 
 
+@ti.func
+def store_row_sums(partial: ti.template(), iy, s0: REAL, s1: REAL, s2: REAL):
+    """partial[iy, 0..2] = the row's three sums (the caller adds the rows up)."""
+    partial[iy, 0] = s0
+    partial[iy, 1] = s1
+    partial[iy, 2] = s2
+
+
 @ti.kernel
 def rigid_slip(x: LINE, y: LINE, xi: REAL, eta: REAL, phi: REAL, wx: FIELD, wy: FIELD, serial: ti.template()):
     """Rigid slip w = (ξ − φ y, η + φ x) [-] at the cell centres (x [m] shape (nx,), y (ny,))."""
@@ -80,9 +88,7 @@ def projected_step(
             yy[iy, ix] = ny_ + beta * dy_
             qx[iy, ix] = nx_
             qy[iy, ix] = ny_
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
-        partial[iy, 2] = s2
+        store_row_sums(partial, iy, s0, s1, s2)
 
 
 @ti.kernel
@@ -214,9 +220,7 @@ def newton_residual(
             ex[iy, ix] = hx
             ey[iy, ix] = hy
             ratio[iy, ix] = r
-        partial[iy, 0] = s0
-        partial[iy, 1] = s1
-        partial[iy, 2] = s2
+        store_row_sums(partial, iy, s0, s1, s2)
 
 
 @ti.kernel
