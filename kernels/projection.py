@@ -104,8 +104,10 @@ SCALE = 21
 #: 1 when ``step_and_project`` also rescaled p (and moved u and g): no point departed from the
 #: plain step, or u is left for a fresh K p; 0 when the caller must rescale (``rescale_and_mask``).
 RESCALED = 22
+#: Scratch: the totals of the latest ``add_rows`` (4 columns, TOTALS … TOTALS + 3).
+TOTALS = 23
 #: Number of scalar columns: the second axis of ``sums`` (>= the 4 columns of the row sums).
-N_SCALARS = 23
+N_SCALARS = 27
 
 FIELDS = ti.types.ndarray(dtype=REAL, ndim=3)
 SUMS = ti.types.ndarray(dtype=REAL, ndim=2)
@@ -113,12 +115,19 @@ ANY = ti.types.ndarray(ndim=2)
 
 
 @ti.func
-def add_rows(sums: ti.template(), j: ti.template()) -> REAL:
-    """Σ over the rows of column j of ``sums`` (all but its last, the scalars row), in row order."""
-    s = ti.cast(0.0, REAL)
-    for iy in range(sums.shape[0] - 1):
-        s += sums[iy, j]
-    return s
+def add_rows(sums: ti.template(), count: ti.template()):
+    """Scratch TOTALS + j = Σ over the rows of ``sums`` (all but its last, the scalars row) of column j, j < ``count``.
+
+    Each total is added up in row order, in place in the scalars row: LLVM compiles that loop
+    about 3× faster than one with the totals in local variables (~4 ms against ~11 ms each time
+    a process loads a kernel instance from Taichi's offline cache, measured), for the same bits.
+    """
+    ny = sums.shape[0] - 1
+    for j in ti.static(range(count)):
+        sums[ny, TOTALS + j] = 0.0
+    for iy in range(ny):
+        for j in ti.static(range(count)):
+            sums[ny, TOTALS + j] += sums[iy, j]
 
 
 @ti.func
@@ -140,10 +149,13 @@ def gap_row(padded: ti.template(), scale: REAL, fields: ti.template(), offset: R
 
 @ti.func
 def gap_shift(sums: ti.template(), first: ti.template()):
-    """The scalars N_CONTACT, RAW_SUM_G and SHIFT from the rows' [first] Σ_c g, [first + 1] |c|."""
+    """RAW_SUM_G = Σ_c g and N_CONTACT = |c| from the scratch TOTALS + first, + first + 1 (``add_rows``); SHIFT.
+
+    SHIFT = Σ_c g / |c| under load control, else 0.
+    """
     ny = sums.shape[0] - 1
-    raw = add_rows(sums, first)
-    n = add_rows(sums, first + 1)
+    raw = sums[ny, TOTALS + first]
+    n = sums[ny, TOTALS + first + 1]
     sums[ny, RAW_SUM_G] = raw
     sums[ny, N_CONTACT] = n
     shift = ti.cast(0.0, REAL)
@@ -175,19 +187,9 @@ def mask_row(fields: ti.template(), out: ti.template(), sums: ti.template(), iy)
 def mask_norms(sums: ti.template()):
     """The scalars GAP_NORM (Σ_c g²) and SUM_G (Σ_c g) from the rows of ``mask_row``."""
     ny = sums.shape[0] - 1
-    sums[ny, GAP_NORM] = add_rows(sums, 0)
-    sums[ny, SUM_G] = add_rows(sums, 1)
-
-
-@ti.kernel
-def gap_from_padded(padded: ANY, scale: REAL, fields: FIELDS, offset: REAL, sums: SUMS, serial: ti.template()):
-    """DISPLACEMENT u = scale · padded (cropped); GAP g = u + h − offset everywhere; per row: [0] Σ_c g, [1] |c|.
-
-    The rows only (the final gap of a solve); the caller adds them up.
-    """
-    ti.loop_config(serialize=serial)
-    for iy in range(fields.shape[1]):
-        gap_row(padded, scale, fields, offset, sums, iy)
+    add_rows(sums, 2)
+    sums[ny, GAP_NORM] = sums[ny, TOTALS + 0]
+    sums[ny, SUM_G] = sums[ny, TOTALS + 1]
 
 
 @ti.kernel
@@ -205,6 +207,7 @@ def gap_mask_from_padded(padded: ANY, scale: REAL, fields: FIELDS, offset: REAL,
         gap_row(padded, scale, fields, offset, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
+        add_rows(sums, 2)
         gap_shift(sums, 0)
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
@@ -264,8 +267,9 @@ def z_sums_row(padded: ti.template(), scale: REAL, fields: ti.template(), sums: 
 def preconditioned_beta(sums: ti.template()):
     """Z_SHIFT = Σ_c z / |c| (load control, else 0), G_NORM = Σ_c z·g − Z_SHIFT · SUM_G, then β (``conjugate_beta``)."""
     ny = sums.shape[0] - 1
-    sum_z = add_rows(sums, 0)
-    sum_zg = add_rows(sums, 1)
+    add_rows(sums, 2)
+    sum_z = sums[ny, TOTALS + 0]
+    sum_zg = sums[ny, TOTALS + 1]
     z_shift = ti.cast(0.0, REAL)
     if sums[ny, LOAD_CONTROL] > 0.0:
         z_shift = sum_z / sums[ny, N_CONTACT]
@@ -328,10 +332,11 @@ def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), sum
 def step_length(sums: ti.template()):
     """DENOMINATOR = Σ r·t − (Σ r / |c|) Σ t (load control; else Σ r·t) and TAU = Σ g·t / DENOMINATOR (0 if not > 0)."""
     ny = sums.shape[0] - 1
-    sum_r = add_rows(sums, 0)
-    sum_rt = add_rows(sums, 1)
-    sum_t = add_rows(sums, 2)
-    sum_gt = add_rows(sums, 3)
+    add_rows(sums, 4)
+    sum_r = sums[ny, TOTALS + 0]
+    sum_rt = sums[ny, TOTALS + 1]
+    sum_t = sums[ny, TOTALS + 2]
+    sum_gt = sums[ny, TOTALS + 3]
     denominator = sum_rt
     if sums[ny, LOAD_CONTROL] > 0.0:
         denominator = sum_rt - (sum_r / sums[ny, N_CONTACT]) * sum_t
@@ -409,8 +414,9 @@ def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, c
 def change_and_shift(sums: ti.template(), move_u: ti.i32):
     """CHANGE, TOTAL from the rows' [0], [1]; with move_u > 0 also N_CONTACT, RAW_SUM_G and SHIFT from [2], [3]."""
     ny = sums.shape[0] - 1
-    sums[ny, CHANGE] = add_rows(sums, 0)
-    sums[ny, TOTAL] = add_rows(sums, 1)
+    add_rows(sums, 4)
+    sums[ny, CHANGE] = sums[ny, TOTALS + 0]
+    sums[ny, TOTAL] = sums[ny, TOTALS + 1]
     if move_u > 0:
         gap_shift(sums, 2)
 
@@ -423,8 +429,9 @@ def step_counts(sums: ti.template(), refresh: ti.i32):
     without K δ) or ``refresh`` (u is left for a fresh K p): the rescale needs no transform.
     """
     ny = sums.shape[0] - 1
+    add_rows(sums, 4)
     for j in ti.static(range(4)):
-        sums[ny, SUM_P + j] = add_rows(sums, j)
+        sums[ny, SUM_P + j] = sums[ny, TOTALS + j]
     sums[ny, CONJUGATE] = ti.select(sums[ny, N_OVERLAP] == 0.0, 1.0, 0.0)
     sum_p = sums[ny, SUM_P]
     scale = ti.cast(1.0, REAL)

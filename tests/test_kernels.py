@@ -52,6 +52,7 @@ SCALAR = {name: getattr(projection, name) for name in (
     "N_CONTACT", "RAW_SUM_G", "SHIFT", "GAP_NORM", "SUM_G", "LOAD_CONTROL", "G_NORM", "G_OLD", "CONJUGATE",
     "Z_SHIFT", "BETA", "DENOMINATOR", "TAU", "SUM_P", "N_OVERLAP", "N_ACTIVE", "N_CLIPPED", "CHANGE", "TOTAL",
     "LOAD", "CELL_AREA", "SCALE", "RESCALED")}
+SCALAR.update({f"TOTALS+{j}": projection.TOTALS + j for j in range(4)})  # scratch of the reductions
 
 
 def sums_for(shape, **inputs):
@@ -71,6 +72,7 @@ def check_scalars(sums, expected, inputs, rtol=1e-13, atol=1e-14):
         if name not in expected:
             assert row[SCALAR[name]] == value, f"input {name} changed"
     untouched = [col for name, col in SCALAR.items() if name not in expected and name not in inputs]
+    untouched = [col for col in untouched if not projection.TOTALS <= col < projection.TOTALS + 4]  # scratch
     assert np.isnan(row[untouched]).all(), "a scalar column was written that should not be"
 
 
@@ -130,20 +132,6 @@ def padded_of(field, extra, dtype=np.float64, seed=5):
     rng = np.random.default_rng(seed)
     tail = rng.normal(size=(field.shape[0], extra))
     return np.ascontiguousarray(np.hstack([field, tail]), dtype=dtype)
-
-
-@pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_gap_from_padded(fields, dtype, serial):
-    f = fields
-    padded = padded_of(f["u"], 4, dtype)
-    stack = stacked(f, "h", "p")
-    part = partial_for(f["p"].shape)
-    projection.gap_from_padded(padded, 1.5, stack, 0.25, part, serial)
-    u_ref, g_ref, sums = twin.gap_from_padded(padded.astype(np.float64), 1.5, f["h"], f["p"], 0.25)
-    np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-15, atol=1e-15)
-    np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-15, atol=1e-15)
-    np.testing.assert_allclose(part[:, :2].sum(axis=0), sums, rtol=1e-13)
-    check_untouched(stack, f, read={"h", "p"}, written={"u", "g"})
 
 
 def test_crop_from_padded_reads_float32(taichi_cpu, serial):

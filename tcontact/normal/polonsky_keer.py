@@ -225,8 +225,11 @@ class ConstrainedCG:
     def outcome(self) -> Outcome:
         """Final deformed gap (ny, nx) [m] for the final pressure (u = K p in float64), and the record."""
         padded = self.conv.padded_product(self.p)
-        projection.gap_from_padded(padded, self.conv.scale, self.fields, 0.0, self.sums, self.serial)
-        sum_g, n_contact = self.sums[:-1, :2].sum(axis=0)
+        # The gap unshifted (the kernel of every refresh, so no other compiled instance): its
+        # contact-set mean is the approach under load control.
+        self.scalars[projection.LOAD_CONTROL] = 0.0
+        projection.gap_mask_from_padded(padded, self.conv.scale, self.fields, 0.0, self.work, self.sums, self.serial)
+        sum_g, n_contact = self.scalars[[projection.RAW_SUM_G, projection.N_CONTACT]].tolist()
         if self.load_control:
             final_approach = sum_g / n_contact if n_contact else math.nan
         else:
