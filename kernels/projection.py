@@ -20,10 +20,13 @@ loop uses (the shift of the gap, β, τ). Top-level loops of one kernel run one 
 reduce and then use the result; the caller reads the few scalars it needs from the last row.
 That avoids contended atomics (measured 10–100× slower than ``np.dot`` here) and makes
 every sum independent of thread scheduling, so results are bit-for-bit reproducible. One
-iteration of the solver is 2 launches (``direction_from_padded`` or ``update_direction``, then
-``step_and_project``, which also rescales p and moves u and g), 3 after a step that clipped or
-re-entered a point (``rescale_and_mask`` after the transform K δ), one more where u = K p is
-transformed afresh (``gap_mask_from_padded``): a launch costs more than a pass over a small grid. The scalar
+iteration of the solver is 3 launches (``direction_from_padded`` or ``update_direction``,
+``step_and_project``, ``rescale_and_mask``), 4 where u = K p is transformed afresh
+(``gap_mask_from_padded``): a launch costs more than a pass over a small grid. Each loop of a
+kernel costs LLVM ~10 ms to compile each time a process loads the kernel from Taichi's offline
+cache (one instance per loop mode and search precision): more fusion (the rescale folded into
+``step_and_project`` where it needs no K δ: 2 launches an iteration without departures) was
+measured 5 % faster per small solve and dropped, because it added 0.2 s to each process start. The scalar
 formulas in the kernels are compiled with Taichi's fast math (FMA contraction), so they may
 differ from the same formula in Python in the last bit.
 
@@ -101,13 +104,10 @@ LOAD = 19
 CELL_AREA = 20
 #: The factor of the rescale: LOAD / (SUM_P · CELL_AREA) under load control, else 1.
 SCALE = 21
-#: 1 when ``step_and_project`` also rescaled p (and moved u and g): no point departed from the
-#: plain step, or u is left for a fresh K p; 0 when the caller must rescale (``rescale_and_mask``).
-RESCALED = 22
 #: Scratch: the totals of the latest ``add_rows`` (4 columns, TOTALS … TOTALS + 3).
-TOTALS = 23
+TOTALS = 22
 #: Number of scalar columns: the second axis of ``sums`` (>= the 4 columns of the row sums).
-N_SCALARS = 27
+N_SCALARS = 26
 
 FIELDS = ti.types.ndarray(dtype=REAL, ndim=3)
 SUMS = ti.types.ndarray(dtype=REAL, ndim=2)
@@ -422,12 +422,8 @@ def change_and_shift(sums: ti.template(), move_u: ti.i32):
 
 
 @ti.func
-def step_counts(sums: ti.template(), refresh: ti.i32):
-    """SUM_P, N_OVERLAP, N_ACTIVE, N_CLIPPED from the rows of ``update_pressure_row``; CONJUGATE = (no overlap); SCALE; RESCALED.
-
-    RESCALED = 1 where Σ p > 0 and either no point departed from the plain step (u moves
-    without K δ) or ``refresh`` (u is left for a fresh K p): the rescale needs no transform.
-    """
+def step_counts(sums: ti.template()):
+    """SUM_P, N_OVERLAP, N_ACTIVE, N_CLIPPED from the rows of ``update_pressure_row``; CONJUGATE = (no overlap); SCALE."""
     ny = sums.shape[0] - 1
     add_rows(sums, 4)
     for j in ti.static(range(4)):
@@ -438,26 +434,18 @@ def step_counts(sums: ti.template(), refresh: ti.i32):
     if sums[ny, LOAD_CONTROL] > 0.0 and sum_p > 0.0:
         scale = sums[ny, LOAD] / (sum_p * sums[ny, CELL_AREA])
     sums[ny, SCALE] = scale
-    rescaled = ti.cast(0.0, REAL)
-    if sum_p > 0.0 and (refresh > 0 or sums[ny, N_OVERLAP] + sums[ny, N_CLIPPED] == 0.0):
-        rescaled = 1.0
-    sums[ny, RESCALED] = rescaled
 
 
 @ti.kernel
-def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums: SUMS, refresh: ti.i32, offset: REAL,
-                     serial: ti.template()):
-    """r = K t from the padded product, the step length τ, step, projection and re-entry of p, and the rescale where it needs no transform.
+def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums: SUMS, serial: ti.template()):
+    """r = K t from the padded product, the step length τ, then step, projection and re-entry of p, in one launch.
 
     K_DIRECTION r = scale · padded (cropped); DENOMINATOR and TAU (``step_length``); if the
-    denominator is > 0 (else nothing more is written, RESCALED = 0): P_OLD = p; on the contact
-    set p = max(p − τ t, 0); where p was 0 and the gap is negative (overlap), p = −τ g re-enters
+    denominator is > 0 (else nothing more is written): P_OLD = p; on the contact set
+    p = max(p − τ t, 0); where p was 0 and the gap is negative (overlap), p = −τ g re-enters
     the set. ``delta`` = p − (p_old − τ t), the departure from the plain step (nonzero only
     where a point was clipped or re-entered; t is 0 off the set). Scalars SUM_P, N_OVERLAP,
-    N_ACTIVE, N_CLIPPED, CONJUGATE, SCALE and RESCALED (``step_counts``). Where RESCALED, the
-    rescale of ``rescale_and_mask`` follows in the same launch, with move_u = 0 if ``refresh``
-    (u and g are left for a fresh K p) and 1 otherwise (then ``delta``, all zeros, receives
-    the masked gap as ``out``).
+    N_ACTIVE, N_CLIPPED, CONJUGATE and SCALE, the factor of the rescale (``step_counts``).
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
@@ -472,26 +460,8 @@ def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums:
             update_pressure_row(fields, sums[ny, TAU], delta, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
-        sums[sums.shape[0] - 1, RESCALED] = 0.0
         if sums[sums.shape[0] - 1, DENOMINATOR] > 0.0:
-            step_counts(sums, refresh)
-    ti.loop_config(serialize=serial)
-    for iy in range(fields.shape[1]):
-        ny = sums.shape[0] - 1
-        if sums[ny, RESCALED] > 0.0:
-            rescale_row(fields, sums[ny, SCALE], sums[ny, TAU], 1 - refresh, delta, 0.0, offset, sums, iy)
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        if sums[sums.shape[0] - 1, RESCALED] > 0.0:
-            change_and_shift(sums, 1 - refresh)
-    ti.loop_config(serialize=serial)
-    for iy in range(fields.shape[1]):
-        if sums[sums.shape[0] - 1, RESCALED] > 0.0 and refresh == 0:
-            mask_row(fields, delta, sums, iy)
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        if sums[sums.shape[0] - 1, RESCALED] > 0.0 and refresh == 0:
-            mask_norms(sums)
+            step_counts(sums)
 
 
 @ti.kernel

@@ -94,11 +94,8 @@ def preconditioned_direction(padded, scale, p, g, t, n_contact, sum_g, g_old, co
     return direction_from_padded(padded, scale, z_shift, p, t, scalars["BETA"]), scalars
 
 
-def step_and_project(padded, scale, p, g, t, n_contact, load_control, load=0.0, cell_area=1.0, refresh=0):
-    """r, then (None where no step) new p, p_old, δ, and the scalars of the step.
-
-    The rescale the kernel goes on with where RESCALED is not applied here (see ``rescale_and_mask``).
-    """
+def step_and_project(padded, scale, p, g, t, n_contact, load_control, load=0.0, cell_area=1.0):
+    """r, then (None where no step) new p, p_old, δ, and the scalars of the step."""
     r, (sum_r, sum_rt, sum_t, sum_gt) = step_dots_from_padded(padded, scale, t, g, p)
     denominator = sum_rt - (sum_r / n_contact) * sum_t if load_control else sum_rt
     tau = sum_gt / denominator if denominator > 0 else 0.0
@@ -110,7 +107,6 @@ def step_and_project(padded, scale, p, g, t, n_contact, load_control, load=0.0, 
     scalars["CONJUGATE"] = float(sums[1] == 0)
     sum_p = sums[0]
     scalars["SCALE"] = load / (sum_p * cell_area) if load_control and sum_p > 0 else 1.0
-    scalars["RESCALED"] = float(sum_p > 0 and (refresh or sums[1] + sums[3] == 0))
     return r, new, old, delta, scalars
 
 

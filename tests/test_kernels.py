@@ -51,7 +51,7 @@ def partial_for(shape):
 SCALAR = {name: getattr(projection, name) for name in (
     "N_CONTACT", "RAW_SUM_G", "SHIFT", "GAP_NORM", "SUM_G", "LOAD_CONTROL", "G_NORM", "G_OLD", "CONJUGATE",
     "Z_SHIFT", "BETA", "DENOMINATOR", "TAU", "SUM_P", "N_OVERLAP", "N_ACTIVE", "N_CLIPPED", "CHANGE", "TOTAL",
-    "LOAD", "CELL_AREA", "SCALE", "RESCALED")}
+    "LOAD", "CELL_AREA", "SCALE")}
 SCALAR.update({f"TOTALS+{j}": projection.TOTALS + j for j in range(4)})  # scratch of the reductions
 
 
@@ -202,54 +202,29 @@ def test_direction_from_padded(fields, dtype, load_control, conjugate, serial):
     check_untouched(stack, f, read={"p", "g"}, written={"t"})
 
 
-def step_fields(fields, departs):
-    """The fixture with the solver's first direction t = g on the contact set (0 off it), so that
-    g·t > 0 and τ > 0; with ``departs`` False, p >= 3 everywhere, so that the step p − τ t
-    (τ ≈ 1/2 below, |g| < 3) clips no point and none re-enters."""
-    f = dict(fields)
-    if not departs:
-        f["p"] = 3.0 + fields["p"]
-    f["t"] = np.where(f["p"] > 0, f["g"], 0.0)
-    return f
-
-
-@pytest.mark.parametrize("load_control, refresh, departs", [
-    (1.0, 0, True), (0.0, 0, True), (1.0, 1, True), (1.0, 0, False), (0.0, 0, False), (1.0, 1, False)])
-def test_step_and_project(fields, load_control, refresh, departs, serial):
-    f = step_fields(fields, departs)
-    # r = K t of a positive operator, here r = 2 t (padded holds r / 0.5), so that t·Kt > 0.
+@pytest.mark.parametrize("load_control", [1.0, 0.0])
+def test_step_and_project(fields, load_control, serial):
+    # The solver's first direction t = g on the contact set (0 off it), so that g·t > 0 and τ > 0,
+    # and r = K t of a positive operator, here r = 2 t (padded holds r / 0.5), so that t·Kt > 0.
+    f = dict(fields, t=np.where(fields["p"] > 0, fields["g"], 0.0))
     padded = padded_of(4.0 * f["t"], 3)
-    stack = stacked(f, "p", "g", "t", "u", "h")
+    stack = stacked(f, "p", "g", "t")
     delta = np.full(f["p"].shape, np.nan)
     n_contact = float(np.count_nonzero(f["p"] > 0))
     inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "LOAD": 2.5, "CELL_AREA": 0.5}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.step_and_project(padded, 0.5, stack, delta, sums, refresh, 0.25, serial)
-    r, new, old, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"], f["t"], n_contact,
-                                                            load_control, 2.5, 0.5, refresh)
+    projection.step_and_project(padded, 0.5, stack, delta, sums, serial)
+    r_ref, new, old, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"], f["t"], n_contact,
+                                                                 load_control, 2.5, 0.5)
     assert new is not None and scalars["TAU"] > 0  # the step was taken
-    assert (scalars["N_OVERLAP"] + scalars["N_CLIPPED"] > 0) == departs
-    assert np.count_nonzero(delta_ref) == scalars["N_OVERLAP"] + scalars["N_CLIPPED"]  # only those points depart
-    u, g = f["u"], f["g"]
-    moved = scalars["RESCALED"] and not refresh
-    assert scalars["RESCALED"] == (refresh or not departs)  # the rescale follows where it needs no K δ
-    if scalars["RESCALED"]:  # the rescale of rescale_and_mask, without K δ (move_u 1) or leaving u (move_u 0)
-        new, u_moved, g_moved, out, rescaled = twin.rescale_and_mask(
-            new, old, scalars["SCALE"], f["u"], r, scalars["TAU"], 0 if refresh else 1, None, 0.0, f["h"], 0.25,
-            load_control)
-        scalars.update(rescaled)
-        if moved:
-            u, g, delta_ref = u_moved, g_moved, out
-    np.testing.assert_allclose(stack[projection.K_DIRECTION], r, rtol=1e-15)
+    np.testing.assert_allclose(stack[projection.K_DIRECTION], r_ref, rtol=1e-15)
     np.testing.assert_allclose(stack[projection.P], new, rtol=1e-12, atol=1e-14)
     np.testing.assert_array_equal(stack[projection.P_OLD], old)
-    np.testing.assert_allclose(stack[projection.DISPLACEMENT], u, rtol=1e-12, atol=1e-14)
-    np.testing.assert_allclose(stack[projection.GAP], g, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(delta, delta_ref, rtol=1e-12, atol=1e-14)
+    assert np.count_nonzero(delta) == scalars["N_OVERLAP"] + scalars["N_CLIPPED"]  # only those points depart
     check_scalars(sums, scalars, inputs, rtol=1e-12)
     assert (stack[projection.P] >= 0).all()
-    written = {"p", "p_old", "r"} | ({"u", "g"} if moved else set())
-    check_untouched(stack, f, read={"g", "t", "u", "h"} - written, written=written)
+    check_untouched(stack, f, read={"g", "t"}, written={"p", "p_old", "r"})
 
 
 def test_step_and_project_without_descent_leaves_p(fields, serial):
@@ -260,9 +235,9 @@ def test_step_and_project_without_descent_leaves_p(fields, serial):
     delta = np.full(f["p"].shape, np.nan)
     inputs = {"LOAD_CONTROL": 0.0, "N_CONTACT": float(np.count_nonzero(f["p"] > 0))}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.step_and_project(padded, 1.0, stack, delta, sums, 0, 0.0, serial)
+    projection.step_and_project(padded, 1.0, stack, delta, sums, serial)
     assert sums[-1, projection.DENOMINATOR] <= 0.0
-    check_scalars(sums, {"DENOMINATOR": sums[-1, projection.DENOMINATOR], "TAU": 0.0, "RESCALED": 0.0}, inputs)
+    check_scalars(sums, {"DENOMINATOR": sums[-1, projection.DENOMINATOR], "TAU": 0.0}, inputs)
     assert np.isnan(delta).all()
     check_untouched(stack, f, read={"p", "g", "t"}, written={"r"})
 

@@ -10,11 +10,10 @@ control, removal of the mean) instead of g; β = (z·g)/(z_old·g_old), τ = (g�
 
 All element-wise and reduction work runs in Taichi kernels (``tcontact.kernels.projection``);
 the transforms in :class:`tcontact.halfspace.convolution.DCFFTConvolution`. One iteration is
-2 kernel launches, 3 after a step that clipped or re-entered a point, one more where u = K p
-is transformed afresh (each kernel also adds up its own sums and computes the scalars from
-them, stored in the last row of ``sums``: the shift, β, τ, the rescale factor), and
-2 transform pairs in the search precision (K⁻¹ g of the preconditioner
-and K t for the step; float32 under the default "fft32"), plus a third, K δ in the same
+3 kernel launches, 4 where u = K p is transformed afresh (each kernel also adds up its own
+sums and computes the scalars from them, stored in the last row of ``sums``: the shift, β,
+τ, the rescale factor), and 2 transform pairs in the search precision (K⁻¹ g of the
+preconditioner and K t for the step; float32 under the default "fft32"), plus a third, K δ in the same
 precision, after an iteration in which a point left or entered the contact set (δ: the
 departure of those points from the plain step p − τ t). The displacement u = K p itself is
 updated in place, u = s·(u − τ K t + K δ), and transformed afresh in float64 only at the
@@ -173,28 +172,27 @@ class ConstrainedCG:
             projection.update_direction(self.fields, self.work, self.sums, self.serial)
 
     def _rescale(self) -> tuple[float, float] | None:
-        """Finish the rescale of p to the load and the move of u and g; return (force error, change) or None if the force vanished.
-
-        p = scale·(p − τ t + δ) with δ nonzero only where a point was clipped or re-entered, so
-        u = scale·(u − τ K t + K δ) follows without the transform of u = K p (K δ in the search
-        precision: δ is a small part of p); a full u = K p every REFRESH_EVERY iterations bounds
-        the round-off of the updates. ``step_and_project`` has done the rescale already unless
-        K δ is needed (RESCALED = 0): then it is done here, with that one transform.
-        """
-        sum_p, n_active, rescaled = self.scalars[[projection.SUM_P, projection.N_ACTIVE, projection.RESCALED]].tolist()
+        """Rescale p to the load, move u and g; return (force error, change) or None if the force vanished."""
+        sum_p, n_overlap, n_active, n_clipped = self.scalars[projection.SUM_P:projection.N_CLIPPED + 1].tolist()
         force = sum_p * self.cell_area
         if force <= 0.0:
             return None
         force_error = (force - self.load) / self.load if self.load_control else 0.0
+        # p = scale·(p − τ t + δ) with δ nonzero only where a point was clipped or re-entered,
+        # so u = scale·(u − τ K t + K δ) follows without the transform of u = K p (K δ in the
+        # search precision: δ is a small part of p); a full u = K p every REFRESH_EVERY
+        # iterations bounds the round-off of the updates. The scale is the kernel's SCALE.
         self.since_refresh += 1
-        if rescaled:
-            self.gap_current = self.since_refresh < REFRESH_EVERY
-        else:
-            correction = self.conv.padded_product(self.work)
-            projection.rescale_and_mask(self.fields, 2, correction, self.conv.scale, self.offset, self.work, self.sums,
-                                        self.serial)
-            self.gap_current = True
+        # ``correction`` is read only with move_u = 2; otherwise ``work`` (same dtype: one compiled instance) stands in.
+        move_u, correction, weight = 0, self.work, 0.0
+        if self.since_refresh < REFRESH_EVERY:
+            move_u = 1
+            if n_overlap + n_clipped > 0.0:
+                move_u, correction, weight = 2, self.conv.padded_product(self.work), self.conv.scale
+        projection.rescale_and_mask(self.fields, move_u, correction, weight, self.offset, self.work, self.sums,
+                                    self.serial)
         change, total = self.scalars[projection.CHANGE:projection.TOTAL + 1].tolist()
+        self.gap_current = move_u > 0
         self.active_history.append(int(n_active))
         return force_error, change / total if total > 0 else math.inf
 
@@ -205,9 +203,7 @@ class ConstrainedCG:
             return True
         self._direction()
         padded = self.conv.padded_product(self.work)
-        refresh = int(self.since_refresh + 1 >= REFRESH_EVERY)  # this step leaves u for a fresh K p
-        projection.step_and_project(padded, self.conv.scale, self.fields, self.work, self.sums, refresh, self.offset,
-                                    self.serial)
+        projection.step_and_project(padded, self.conv.scale, self.fields, self.work, self.sums, self.serial)
         if not self.scalars[projection.DENOMINATOR] > 0.0:
             # t vanished on the contact set: the iterate is stationary (the kernel left p as it was).
             self.converged = bool(self.scalars[projection.G_NORM] <= 0.0)
