@@ -22,11 +22,13 @@ That avoids contended atomics (measured 10–100× slower than ``np.dot`` here) 
 every sum independent of thread scheduling, so results are bit-for-bit reproducible. One
 iteration of the solver is 3 launches (``direction_from_padded`` or ``update_direction``,
 ``step_and_project``, ``rescale_and_mask``), 4 where u = K p is transformed afresh
-(``gap_mask_from_padded``): a launch costs more than a pass over a small grid. Each loop of a
-kernel costs LLVM ~10 ms to compile each time a process loads the kernel from Taichi's offline
-cache (one instance per loop mode and search precision): more fusion (the rescale folded into
-``step_and_project`` where it needs no K δ: 2 launches an iteration without departures) was
-measured 5 % faster per small solve and dropped, because it added 0.2 s to each process start. The scalar
+(``gap_mask_from_padded``): a launch costs more than a pass over a small grid. The price is
+paid once per process: a kernel instance (one per loop mode and search precision) loaded from
+Taichi's offline cache is still compiled by LLVM in each process, in a time that grows with its
+loops (measured), so the fused kernels take longer to load than the single-pass ones did (``warm_up`` 1.0–1.2 s
+of CPU against 0.5–0.6 s, one thread, benchmarks/RESULTS.md). Folding the rescale into
+``step_and_project`` as well (2 launches an iteration without departures) was measured 5 %
+faster per small solve and dropped: its kernel took ~40 ms more to load per instance. The scalar
 formulas in the kernels are compiled with Taichi's fast math (FMA contraction), so they may
 differ from the same formula in Python in the last bit.
 
