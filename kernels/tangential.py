@@ -4,8 +4,8 @@ Fields are float64 arrays of shape (ny, nx), indexed [iy, ix], x the rolling dir
 The material flows through the patch towards −x: the leading edge is at the largest x of
 each row, so the cell upstream of [iy, ix] is [iy, ix + 1]. ``bound`` is the traction bound
 μp [Pa], 0 outside the contact. Reductions are per row into ``partial[iy, k]`` (shape
-(ny, >= 4)) and summed by the caller, as in :mod:`tcontact.kernels.projection`, so sums do
-not depend on thread scheduling. ``serial`` (compile time): run the outer loop on the calling
+(ny, >= 4)) and summed by the caller (:mod:`tcontact.kernels.projection` adds its rows up
+inside its kernels instead), so sums do not depend on thread scheduling. ``serial`` (compile time): run the outer loop on the calling
 thread instead of Taichi's parallel for (:func:`tcontact.backend.serial_loops_for` decides).
 """
 
