@@ -61,6 +61,15 @@ def test_file_profiles_in_the_contact_search():
             assert p.rail_radius == pytest.approx(ref.rail_radius, rel=2e-3)
 
 
+def test_smoothing_a_rail_file_with_its_vertical_side():
+    # The Manchester rail file starts on the head's vertical side (points nanometres apart in
+    # y); with a smoothing length given, the curvature-jump test used to fail there with a
+    # singular fit. Now those windows are not tested, and the jumps found are the 60E1's
+    # R300/R80 joints, at y = ±10.5 mm by its definition (tcontact.geometry.profiles.uic60).
+    r = read_simpack(DATA / "MBench_UIC60_v3.prr", inclination=1 / 40, smoothing=1 * MM)
+    assert np.array(r.joints) / MM == pytest.approx([-10.5, 10.5], abs=0.1)
+
+
 @pytest.mark.parametrize(
     "reader", [lambda **k: read_simpack(DATA / "MBench_UIC60_v3.prr", **k),
                lambda **k: read_miniprof(DATA / "MBench_UIC60_v3.ban", "rail", **k)],

@@ -40,8 +40,10 @@ def test_no_jump_on_a_circle_or_in_a_wear_hollow():
     y, z = _noisy(circle_profile(0.3, "rail", 40 * MM), 4)
     assert _jumps_y(y, z)[0].size == 0
     # The worn 60E1's gauge-corner hollow edge (curvature 12.5 → 30 /m over 2 mm, but
-    # continuous) is not taken for a joint: none within −22 … −12 mm.
-    for seed in (2, 4, 6):
+    # continuous) is not taken for a joint: none within −22 … −12 mm. Seed 18 used to keep
+    # one at −14.1 mm (+12.7 /m, a mixture of the hollow's edge and the −10.5 mm joint's
+    # −9.2 /m; docs/geometry.md), now dropped as ambiguous (JUMP_AMBIGUITY).
+    for seed in (2, 4, 6, 18):
         at, _ = _jumps_y(*worn_points("rail", NOISE, seed=seed))
         assert not np.any((at > -22) & (at < -12))
 

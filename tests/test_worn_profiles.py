@@ -51,8 +51,8 @@ def test_noisy_worn_pair_with_default_options(worn_files):
     clean_w = PointProfile(*worn_points("wheel"), name="worn wheel", body="wheel", warn=False)
     clean_r = PointProfile(*worn_points("rail"), name="worn rail", body="rail", warn=False)
     # The rail's field-side R300/R80 joint, next to the contacts of −4 … 0 mm, is kept out
-    # of the smoothing. (Its gauge-side twin at −10.5 mm, far from every contact here, is
-    # shadowed on this seed by the wear hollow's rejected candidates; docs/geometry.md.)
+    # of the smoothing. (Its gauge-side twin at −10.5 mm, far from every contact here and
+    # 7.5 mm from the wear hollow's edge, is not told apart from the edge; docs/geometry.md.)
     assert min(abs(np.array(rail.joints) / MM - 10.5)) < 0.7
     # The adaptive smoothing length: short at the wear hollow's edges, long on the arcs.
     assert 0.5 * MM <= rail.smoothing_lengths.min() < 0.9 * MM < 1.3 * MM < rail.smoothing_lengths.max()
@@ -61,13 +61,12 @@ def test_noisy_worn_pair_with_default_options(worn_files):
         got, _ = _solve(wheel, rail, shift, "grid")
         assert len(got.patches) == len(ref.patches)  # no spurious contact points from the noise
         a, b = ref.results[0].summary, got.results[0].summary
-        # Issue 12 asks 3 % in both. Over 12 noise seeds × these 9 shifts (benchmarks/
-        # worn_smoothing.py, the adaptive default) p_max came within −1.98 … +4.18 % and the
-        # area within −3.00 … +2.03 %; 11 of the 12 seeds' p_max within 3 %, the 12th +4.2 %
-        # at +4 mm from a false curvature jump next to the rail's wear hollow (docs/geometry.md).
-        # This seed: p_max −1.12 … +0.17 %, area −1.85 … +0.19 %. Asserted: the 12-seed bounds.
-        assert b.area == pytest.approx(a.area, rel=0.035)
-        assert b.p_max == pytest.approx(a.p_max, rel=0.045)
+        # Issue 12 asks 3 % in both; this seed: p_max −1.2 … +0.1 %, area −1.5 … +0.2 %.
+        # Over 24 noise seeds × these 9 shifts (benchmarks/worn_smoothing.py, the adaptive
+        # default; docs/geometry.md) p_max came within −2.54 … +3.52 % and the area within
+        # −3.28 … +2.01 %, 23 of 24 seeds within 3 % in each.
+        assert b.area == pytest.approx(a.area, rel=0.03)
+        assert b.p_max == pytest.approx(a.p_max, rel=0.03)
         # Hertz on the noisy pair: flagged where its curvature is not trusted, and never far off.
         hz, flagged = _solve(wheel, rail, shift, "hertz")
         trusted = hz.patches[0].point.curvature_trusted

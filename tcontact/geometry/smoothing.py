@@ -25,13 +25,15 @@ chord (as :mod:`tcontact.geometry.curvature`), the normal offset over ±W is fit
 plus c·t₊² (a jump of curvature at the point, Müller 1992 "Change-points in nonparametric
 regression analysis", Ann. Statist. 20) and the t statistic of c against the point noise is
 formed. Local maxima above :data:`JUMP_THRESHOLD` (at least W apart) are candidates; the
-position is then found by least squares within ±W/2 of the candidate. A candidate is kept
-only if its curvature jump is the same at W, 3W/4 and W/2 within :data:`JUMP_CONSISTENCY`
-standard errors: a real jump is one size at every scale, whereas a fast but smooth change
-of curvature (the edge of a wear hollow) looks like a jump that grows with the window. On
+position is then found by least squares within ±W/2 of the candidate. A candidate is
+dropped when the positions tried there show a jump of the opposite sign nearly as
+significant (:data:`JUMP_AMBIGUITY`: two features in one window), and kept only if its
+curvature jump is the same at W, 3W/4 and W/2 within :data:`JUMP_CONSISTENCY` standard
+errors: a real jump is one size at every scale, whereas a fast but smooth change of
+curvature (the edge of a wear hollow) looks like a jump that grows with the window. On
 the synthetic worn 60E1 with 3 µm noise (tests/worn_profiles.py, 12 seeds) this finds the
-R300/R80 joints (±10.5 mm, within 0.6 mm) and the field-side R80/R13 joint and not the
-wear hollow's edges; on the worn S1002's hollow tread 3 of 12 seeds gave a weak spurious
+field-side R300/R80 joint (10.5 mm, within 0.6 mm) and R80/R13 joint and not the wear
+hollow's edges (nor the gauge-side joints next to them); on the worn S1002's hollow tread 3 of 12 seeds gave a weak spurious
 jump of ~5 /m at t = 6–7 (docs/geometry.md), which is why the threshold is 8 (the 60E1's
 R300/R80 joints reach t = 10–12).
 
@@ -73,10 +75,21 @@ JUMP_THRESHOLD = 8.0
 ADAPTIVE_RANGE = (0.5 * MM, 3.0 * MM)
 #: Smoothing length [m] of the pilot estimate of r⁗ for the adaptive length.
 PILOT_LENGTH = 2.0 * MM
-#: Half width [m] of the running maximum of |r⁗| (the smoothing's reach at its typical 1 mm).
-REACH = 1.0 * MM
+#: Half width [m] of the running maximum of |r⁗|: the smoothing's reach, about 2 L at its
+#: typical L ≈ 1 mm (Silverman's 1984 equivalent kernel of the cubic smoothing spline,
+#: ½ e^(−|u|/√2) sin(|u|/√2 + π/4), is still 28 % of its central value at |u| = 2 and
+#: positive up to 3.3). Measured on the worn pair (docs/geometry.md): 1, 1.5, 2, 2.5, 3 mm
+#: trade p_max (better short) against area (better long); 2 mm keeps both within 3 %.
+REACH = 2.0 * MM
 #: A candidate's jump at W/2 and 3W/4 must agree with W's within this many standard errors.
 JUMP_CONSISTENCY = 3.0
+#: A candidate is dropped when, over the positions :func:`_refine` tries, the largest |t| of
+#: the opposite sign reaches this fraction of the largest |t|: its window then holds two
+#: features of opposite sign (a joint next to a wear hollow's edge) that one jump term
+#: cannot tell apart. Isolated joints give 0.34–0.74 (60E1 R300/R80 and R80/R13 on the
+#: worn 60E1 of tests/worn_profiles.py, 3 µm noise, 12 seeds); a joint 3.6 mm from a hollow's
+#: edge 0.93–1.0 (the worn 60E1 at −14.1 mm, the worn S1002 at −49.3 mm).
+JUMP_AMBIGUITY = 0.85
 #: Width [m] of each joint's basis function ½ t|t| exp(−(t/a)²): several smoothing lengths,
 #: so that its smooth part is left to the spline.
 JOINT_BASIS_WIDTH = 12.0 * MM
@@ -98,7 +111,7 @@ def jump_statistics(y, z, half: float, noise: float, offset: float = 0.0, at=Non
         (t, jump, chord): t and jump shape (n,) (or that of ``at``), chord (…, 2); jump
         [1/m] is the jump of n'' across the chord (the curvature jump where the window is
         flat in its chord frame), chord the unit chord (dy, dz); t = 0 where either side
-        of the window has fewer than 4 points.
+        of the window has fewer than 4 points or its fit is singular.
     """
     n = y.size
     s = arc_length(y, z)
@@ -118,6 +131,9 @@ def jump_statistics(y, z, half: float, noise: float, offset: float = 0.0, at=Non
     phi = np.stack([np.ones_like(t), t, t * t, t**3, tp * tp], axis=-1)
     ok = (np.sum(w * (t < offset / half), axis=1) >= 4) & (np.sum(w * (t > offset / half), axis=1) >= 4)
     a = np.einsum("imk,iml,im->ikl", phi, phi, w)
+    # A window whose points do not pin down the five terms (e.g. a rail file's vertical side,
+    # points that differ in y by nanometres while the chord frame is tilted) is not tested.
+    ok &= np.linalg.cond(np.where(ok[:, None, None], a, np.eye(5))) < 1e12
     a[~ok] = np.eye(5)
     a_inv = np.linalg.inv(a)
     coef = np.einsum("ikl,il->ik", a_inv, np.einsum("imk,im,im->ik", phi, nn, w))
@@ -125,22 +141,26 @@ def jump_statistics(y, z, half: float, noise: float, offset: float = 0.0, at=Non
     return tstat, np.where(ok, 2.0 * coef[:, 4] / half, 0.0), np.column_stack([c[:, 0], sn[:, 0]])
 
 
-def _refine(y, z, s, i: int, half: float, noise: float) -> tuple[float, np.ndarray]:
-    """Position [m] and jump (Δy'', Δz'') [1/m] of the jump tested at point i.
+def _refine(y, z, s, i: int, half: float, noise: float) -> tuple[float, np.ndarray, float]:
+    """Position [m], jump (Δy'', Δz'') [1/m] and ambiguity of the jump tested at point i.
 
     The jump is placed anywhere within ±W/2 of the point (in steps of a quarter spacing) in
     the fixed window around it; in a fixed window the residual falls by t²σ² when the jump
     term is added, so the largest |t| is the least-squares position. (The strongest
     candidate of a joint whose window also holds a fast curvature change elsewhere can lie
-    a few mm off the joint.)
+    a few mm off the joint.) The ambiguity is the largest |t| of the opposite sign over the
+    same positions, as a fraction of the largest |t| (see :data:`JUMP_AMBIGUITY`).
     """
     h = 0.5 * (s[min(i + 1, s.size - 1)] - s[max(i - 1, 0)])
     offsets = np.arange(-0.5 * half, 0.5 * half + 0.125 * h, 0.25 * h)
     fits = [jump_statistics(y, z, half, noise, off, at=i) for off in offsets]
-    k = int(np.argmax([abs(float(f[0][0])) for f in fits]))
+    tstats = np.array([float(f[0][0]) for f in fits])
+    k = int(np.argmax(np.abs(tstats)))
+    opposite = np.abs(tstats[np.sign(tstats) == -np.sign(tstats[k])])
+    ambiguity = float(opposite.max() / abs(tstats[k])) if opposite.size and tstats[k] != 0 else 0.0
     _, jump, chord = fits[k]
     # A curvature jump Δκ changes the second arc-length derivatives by Δκ times the normal.
-    return float(s[i] + offsets[k]), float(jump[0]) * np.array([-chord[0, 1], chord[0, 0]])
+    return float(s[i] + offsets[k]), float(jump[0]) * np.array([-chord[0, 1], chord[0, 0]]), ambiguity
 
 
 def _consistent(y, z, s, position: float, half: float, noise: float) -> bool:
@@ -161,7 +181,8 @@ def curvature_jumps(y, z, noise: float, half: float = JUMP_WINDOW) -> tuple[np.n
     """The curvature jumps the points show (see module docstring).
 
     Candidates are taken by decreasing |t| at least W apart; each is placed by
-    :func:`_refine` and kept if :func:`_consistent` there.
+    :func:`_refine` and kept if not ambiguous (:data:`JUMP_AMBIGUITY`) and
+    :func:`_consistent` there.
 
     Args:
         y, z: points [m], shape (n,), y increasing.
@@ -182,7 +203,7 @@ def curvature_jumps(y, z, noise: float, half: float = JUMP_WINDOW) -> tuple[np.n
         if all(abs(s[i] - s[j]) > half for j in picks):
             picks.append(int(i))
     kept = [_refine(y, z, s, i, half, noise) for i in sorted(picks)]
-    kept = [k for k in kept if _consistent(y, z, s, k[0], half, noise)]
+    kept = [k for k in kept if k[2] <= JUMP_AMBIGUITY and _consistent(y, z, s, k[0], half, noise)]
     return np.array([k[0] for k in kept]), np.array([k[1] for k in kept]).reshape(-1, 2)
 
 
@@ -199,7 +220,7 @@ def adaptive_lengths(s_mm: np.ndarray, coordinates, noise: float) -> np.ndarray:
     d2 = [make_smoothing_spline(s_mm, v, lam=lam)(s_mm, 2) for v in coordinates]
     d4 = np.hypot(*[np.gradient(np.gradient(v, s_mm), s_mm) for v in d2])
     d4 = np.abs(make_smoothing_spline(s_mm, d4, lam=lam)(s_mm))
-    # The smoothing at a point reaches ±L, so its bias follows the largest |r⁗| within
+    # The smoothing at a point reaches about ±2L, so its bias follows the largest |r⁗| within
     # reach, not the value at the point: at a wear hollow's edge r⁗ jumps (a cos⁴ dent is
     # C² but not C⁴ there), and the pilot's own smoothing halves that jump.
     reach = 2 * int(round(REACH / MM / h)) + 1
