@@ -70,7 +70,8 @@ N_FIELDS = 7
 #: Columns of the scalars row, the last row of ``sums`` (shape (ny + 1, N_SCALARS)): the
 #: solver's scalars, reduced from the rows' partial sums and used inside the kernels that
 #: compute them. Inputs set once by the caller: LOAD_CONTROL (1 under load control, else 0),
-#: G_OLD (1 at the start) and CONJUGATE (0 at the start); every other column is an output.
+#: LOAD, CELL_AREA, G_OLD (1 at the start) and CONJUGATE (0 at the start); every other column
+#: is an output (TOTALS: scratch).
 #: |c|, the contact cells (p > 0), and Σ_c g before the shift (``gap_mask_from_padded``, ``rescale_and_mask``).
 N_CONTACT = 0
 RAW_SUM_G = 1
