@@ -31,6 +31,13 @@ def test_scalar_profile_evaluation_equals_the_array_path_bit_for_bit(profile):
         for scalar_input in (float(y), np.asarray(y)):
             got = profile.derivatives(scalar_input)
             assert [float(v) for v in got] == [z[k], d1[k], d2[k]], (y, got)
+    # Arrays of up to SCALAR_POINTS points go point by point: the same numbers and shapes.
+    for points in (ys[:1], ys[3:6], ys[-4:].reshape(2, 2)):
+        got = profile.derivatives(points)
+        want = profile.derivatives(np.concatenate([points.ravel(), ys[6:3000]]))
+        for g, w in zip(got, want):
+            assert g.shape == points.shape and g.dtype == np.float64
+            assert g.ravel().tolist() == w[: points.size].tolist(), points
 
 
 @pytest.mark.filterwarnings("ignore:All-NaN slice")

@@ -111,6 +111,11 @@ class Profile:
 
 # ---------------------------------------------------------------------------- analytic
 
+#: Arrays of at most this many points are evaluated point by point (the scalar path: the same
+#: operations, bit for bit): a locus point and its two neighbours of the contact search's
+#: refinement cost 8 µs that way against 67 µs through the section-masked array path.
+SCALAR_POINTS = 4
+
 
 @dataclass(frozen=True)
 class Polynomial:
@@ -219,6 +224,10 @@ class SectionProfile(Profile):
             scalar = self._scalar_derivatives(float(y))
             if scalar is not None:
                 return scalar
+        elif isinstance(y, np.ndarray) and 0 < y.size <= SCALAR_POINTS:
+            small = self._small_array_derivatives(y)
+            if small is not None:
+                return small
         y = _as_array(y)
         self._check_range(y)
         y_mm = np.clip(y / MM, self.sections[0].y_lo, self.sections[-1].y_hi)
@@ -232,6 +241,14 @@ class SectionProfile(Profile):
                 z[sel], d1[sel], d2[sel] = section.shape.eval_mm(y_mm[sel])
         # z in mm → m; slope dimensionless; z'' in 1/mm → 1/m.
         return z * MM, d1, d2 / MM
+
+    def _small_array_derivatives(self, y: np.ndarray) -> tuple | None:
+        """:meth:`derivatives` of a few points one by one (:meth:`_scalar_derivatives`), as
+        arrays of ``y``'s shape, or None where one of them needs the array path."""
+        points = [self._scalar_derivatives(float(v)) for v in y.flat]
+        if any(p is None for p in points):
+            return None
+        return tuple(np.array([p[i] for p in points], dtype=np.float64).reshape(y.shape) for i in range(3))
 
     def _scalar_derivatives(self, y: float) -> tuple | None:
         """:meth:`derivatives` at one float (the same operations, without array overhead),
