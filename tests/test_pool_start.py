@@ -63,3 +63,32 @@ def test_forked_workers_give_the_pressures_of_this_process_bit_for_bit(tmp_path)
     a, b = stored_pressures(tmp_path / "inline"), stored_pressures(tmp_path / "pool")
     assert a.keys() == b.keys() and len(a) == 3
     assert all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_a_local_worker_loads_the_small_grids_kernels_and_a_large_grid_its_own_later():
+    """prepare_worker(tasks_in_this_thread=True), as the pool's initializer calls it, loads the
+    serial-loop instances only; run_cases in that thread adds nothing; a grid above the serial
+    limit (lowered here to 400 cells so a 40-cell grid counts) then loads the parallel ones
+    itself and gives the serial solve's pressure to round-off (the two loop orders sum alike)."""
+    code = """
+import json, numpy as np
+from tcontact import backend
+from tcontact.casework.cases import prepare_worker, run_cases
+from tcontact.normal import grid
+from tcontact.gaps import QuadraticGap
+prepare_worker(tasks_in_this_thread=True)
+after_start = sorted(grid.warmed())
+run_cases([])
+after_task = sorted(grid.warmed())
+settings = grid.GridSettings(cells=40)
+small = grid.solve_grid(QuadraticGap(0.3, 0.3), 1.15e11, load=1e5, settings=settings)
+backend.SERIAL_BELOW_CELLS = 400
+large = grid.solve_grid(QuadraticGap(0.3, 0.3), 1.15e11, load=1e5, settings=settings)
+dp = float(np.abs(small.pressure.pressure - large.pressure.pressure).max() / small.pressure.pressure.max())
+print(json.dumps([after_start, after_task, sorted(grid.warmed()), dp]))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    after_start, after_task, after_large, dp = json.loads(out.strip().splitlines()[-1])
+    assert after_start == after_task == [["cpu", True]]
+    assert after_large == [["cpu", False], ["cpu", True]]
+    assert dp < 1e-12

@@ -17,6 +17,7 @@ import json
 import math
 import os
 import socket
+import threading
 import time
 import warnings
 from dataclasses import asdict, dataclass, field
@@ -409,11 +410,28 @@ def run_cases(cases: list[Case]) -> list[CaseResult]:
     return [run_case(c) for c in cases]
 
 
-def prepare_worker() -> None:
-    """Initialise Taichi and compile every grid kernel once per process (idempotent).
+#: [the thread of this process that runs every one of its tasks], once
+#: :func:`prepare_worker` was told so (a local pool's worker); empty until then.
+_TASK_THREAD: list[int] = []
+
+
+def prepare_worker(*, tasks_in_this_thread: bool = False) -> None:
+    """Initialise Taichi and compile the grid kernels once per process (idempotent).
 
     Taichi compiles only in the thread that initialised it, and a Dask worker runs its tasks
-    in pool threads that come and go: compiling everything up front, in the thread that
-    initialises Taichi, keeps later tasks on other threads to calling compiled kernels.
+    in pool threads that come and go: compiling every kernel instance up front, in the thread
+    that initialises Taichi, keeps later tasks on other threads to calling compiled kernels.
+
+    ``tasks_in_this_thread``: every later task of this process runs in this thread (a local
+    pool's worker, whose tasks run in its main thread), so only the instances of small grids
+    are loaded now (0.29 s of the 0.68 s of every instance on the 2-core CPU); a large grid's
+    first solve loads its own, in this thread, outside its clock
+    (:func:`tcontact.normal.grid.warm_up`). Later calls in this thread then do nothing.
     """
-    warm_up()
+    if _TASK_THREAD and _TASK_THREAD[0] == threading.get_ident():
+        return
+    if tasks_in_this_thread:
+        warm_up(1)
+        _TASK_THREAD[:] = [threading.get_ident()]
+    else:
+        warm_up()

@@ -33,8 +33,9 @@ def exit_with_driver() -> None:
 def init_local_worker(environment: dict[str, str]) -> None:
     """Pool initializer: ignore SIGINT, apply ``environment`` (the driver's thread settings
     for this pool, e.g. ``TI_CPU_MAX_NUM_THREADS``: a forkserver started for an earlier pool
-    holds that pool's), watch the driver, initialise Taichi and compile the kernels."""
+    holds that pool's), watch the driver, initialise Taichi and load the small grids' kernels
+    (the pool runs every task in this, the worker's main thread: a large grid loads its own)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     os.environ.update(environment)
     threading.Thread(target=exit_with_driver, daemon=True).start()
-    prepare_worker()
+    prepare_worker(tasks_in_this_thread=True)

@@ -183,28 +183,42 @@ def cell_size(window: Window, settings: GridSettings) -> tuple[float, float]:
     return window.width / nx, window.height / ny
 
 
-_WARMED: set[str] = set()
+#: (arch, serial loops?) pairs whose kernel instances this process has compiled or loaded.
+_WARMED: set[tuple[str, bool]] = set()
 
 
-def warm_up() -> None:
-    """Compile (or load from the offline cache) every kernel once, so wall times exclude JIT.
+def warm_up(cells: int | None = None) -> float:
+    """Compile (or load from the offline cache) the grid kernels once, so wall times exclude JIT.
 
-    Both loop modes where the policy uses both (the CPU: serial below
-    :data:`tcontact.backend.SERIAL_BELOW_CELLS` cells, parallel above): a study worker warms
-    up in the thread that initialised Taichi and may then solve grids of any size.
+    ``cells``: the instances a solve of that many cells and its coarser levels launches (on
+    the CPU the serial loops below :data:`tcontact.backend.SERIAL_BELOW_CELLS` cells, the
+    parallel ones above); None: both loop modes where the policy uses both, for a process
+    whose solves may run in threads other than the one that initialised Taichi (a Dask
+    worker: Taichi compiles only in that thread) and may be of any size. Each loop mode and
+    precision is its own compiled instance; a mode already warm costs nothing.
+
+    Returns:
+        The seconds spent here [s] (0 when everything asked for was warm).
     """
+    start = time.perf_counter()
     arch = backend.ensure_initialized()
-    if arch in _WARMED:
-        return
+    sizes = (1, MAX_CELLS) if cells is None else (1, cells)
+    modes = sorted({backend.serial_loops_for(n) for n in sizes} - {serial for a, serial in _WARMED if a == arch})
+    if not modes:
+        return 0.0
     conv = DCFFTConvolution(4, 4, 1.0, 1.0, 1.0)
     h = np.linspace(0.0, 1.0, 16).reshape(4, 4)
-    # Each loop mode is its own compiled instance; a large grid's first solve would otherwise
-    # load the parallel ones in its clock (0.25 s at 512², measured), a small one the serial.
-    for serial in sorted({backend.serial_loops_for(1), backend.serial_loops_for(MAX_CELLS)}):
+    for serial in modes:
         conv.serial = serial
         for dtype in (np.float64, np.float32):  # the preconditioner's kernels compile once per precision
             solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, search_dtype=dtype, serial=serial)
-    _WARMED.add(arch)
+        _WARMED.add((arch, serial))
+    return time.perf_counter() - start
+
+
+def warmed() -> frozenset[tuple[str, bool]]:
+    """The (arch, serial loops?) pairs whose kernel instances :func:`warm_up` has loaded here."""
+    return frozenset(_WARMED)
 
 
 def automatic_levels(window: Window, dx: float, dy: float, coarsest: int = 96, most: int = 3) -> int:
@@ -420,9 +434,7 @@ def solve_grid(
     settings = settings or GridSettings()
     e_star, load, approach = _checked_control(e_star, load, approach)
     backend.ensure_initialized(arch)
-    warm_up()
-    start = time.perf_counter()  # after the one-time kernel compilation: wall times exclude JIT
-
+    start = time.perf_counter()
     if window is None:
         if not callable(getattr(gap, "window", None)) or (
             load is None and not callable(getattr(gap, "load_for_approach", None))
@@ -434,7 +446,10 @@ def solve_grid(
         sizing_load = load if load is not None else gap.load_for_approach(approach, e_star)
         window = gap.window(sizing_load, e_star, settings.margin)
     dx, dy = cell_size(window, settings)
-    make_grid(window, dx, dy)  # refuses absurd cell counts before any level is solved
+    shape = make_grid(window, dx, dy).shape  # refuses absurd cell counts before any level is solved
+    # The kernel instances of this grid and its coarser levels, outside the clock (wall times
+    # exclude JIT); a window enlarged past SERIAL_BELOW_CELLS loads the other mode in it.
+    start += warm_up(shape[0] * shape[1])
     levels = settings.levels if settings.levels is not None else automatic_levels(window, dx, dy)
     if initial is None and levels > 1:
         initial = _multilevel_start(gap, e_star, load, approach, window, dx, dy, settings, levels, arch)
@@ -446,5 +461,5 @@ def solve_grid(
 
 __all__ = [
     "Grid", "GridSettings", "IterationCallback", "automatic_levels", "interpolate_pressure", "make_grid",
-    "sample_gap", "solve_grid", "warm_up",
+    "sample_gap", "solve_grid", "warm_up", "warmed",
 ]
