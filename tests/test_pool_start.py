@@ -37,6 +37,11 @@ def test_the_worker_imports_no_driver_side_module():
     assert not leaked, leaked
 
 
+def test_the_study_package_leaves_matplotlib_to_a_study_that_plots():
+    """The driver imports matplotlib (0.45 s) only to write plots, not with the study package."""
+    assert "matplotlib" not in modules_after("import tcontact.sweep")
+
+
 def test_the_pool_names_the_worker_module_as_its_initializer_and_preload():
     """What the pool starts is what the test above imported (not a driver-side module)."""
     assert execute.init_local_worker.__module__ == "tcontact.casework.worker"

@@ -38,7 +38,6 @@ from pathlib import Path
 from ..casework.cases import STATUS_OK, Case, CaseResult, run_case, run_cases
 from ..casework.worker import init_local_worker
 from ..errors import InvalidInputError
-from .plots import write_plots
 from .recording import check_recordable, record_study
 from .store import StudyStore
 from .study import Study
@@ -567,6 +566,9 @@ def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: Stud
         with _interrupts_as_keyboard():
             report.table = store.write_tables(ids, csv=study.csv)
             if study.plots and store.writable:
+                # Imported here: matplotlib costs a driver that writes no plots 0.45 s of start.
+                from .plots import write_plots
+
                 write_plots(report.table, study, store)
             record_study(report.table, study, store.root, recording)
     except KeyboardInterrupt:
