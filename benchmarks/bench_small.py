@@ -51,6 +51,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench_output import load_average, write_results
+
 os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
 os.environ.setdefault("TI_CPU_MAX_NUM_THREADS", "1")
 
@@ -326,7 +328,7 @@ def study_rounds(args, loads: list[float], results: dict) -> None:
         source = reference_tree(args.reference_commit, tmp / "reference") if args.reference_commit else None
         paths = [p for p in PATHS if source or not p[3]]
         for r in range(args.repeat):
-            t: dict = {"load_average": os.getloadavg()[0]}
+            t: dict = {"load_average": load_average()}
             for study, what in ((hertz, "start"), (mapping, "study")):
                 for label, executor, start_method, reference in paths:
                     t[f"{what}_{label}"] = run_study_process(study, str(tmp / f"{what}_{label}{r}"), executor=executor,
@@ -404,18 +406,13 @@ def main() -> int:
         loads = [a + k * s for k in range(int(round((b - a) / s)) + 1)]
     else:
         loads = [float(v) for v in args.loads.split(",")]
-    results: dict = {"cpus": os.cpu_count(), "load_average_start": os.getloadavg()[0], "loads_kN": loads}
+    results: dict = {"cpus": os.cpu_count(), "load_average_start": load_average(), "loads_kN": loads}
 
     if not args.study_only:
         one_case_part(loads, results)
     if args.repeat > 0:
         study_rounds(args, loads, results)
-    results["load_average_end"] = os.getloadavg()[0]
-    print(f"load average {results['load_average_start']:.2f} at start, {results['load_average_end']:.2f} at end")
-    out = Path(args.json)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(results, indent=1) + "\n")
-    print(f"wrote {out}")
+    write_results(results, args.json)
     return 0
 
 

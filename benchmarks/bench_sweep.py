@@ -25,7 +25,6 @@ process parallelism, not Taichi's own threads.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import statistics
@@ -33,6 +32,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from bench_output import load_average, write_results
 
 os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
 # This process runs the inline reference: give it the one Taichi thread a worker gets.
@@ -130,10 +131,6 @@ def best(repeat: int, study, **kwargs) -> float:
     return min(timed(study, **kwargs)[0] for _ in range(repeat))
 
 
-def load_average() -> float:
-    return os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", type=int, default=40)
@@ -220,18 +217,13 @@ def main() -> int:
     over["local_chunk1_ms"] = marginal(executor="local", processes=1, chunk=1, write_outputs=False)
     over["local_auto_ms"] = marginal(executor="local", processes=1, write_outputs=False)
     results["overhead_ms_per_case"] = over
-    results["load_average_end"] = load_average()
     print(f"marginal wall time per Hertz case (one worker, no fsync; inline = computing + storing): "
           f"inline {over['inline_ms']:.2f} ms")
     print(f"  Dask (warm worker):  {over['dask_chunk1_ms']:.2f} ms one case per task, "
           f"{over['dask_auto_ms']:.2f} ms grouped ({MAX_CHUNK_TEXT})")
     print(f"  local pool:          {over['local_chunk1_ms']:.2f} ms one case per task, "
           f"{over['local_auto_ms']:.2f} ms grouped")
-    print(f"load average {results['load_average_start']:.2f} at start, {results['load_average_end']:.2f} at end")
-    out = Path(args.json)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(results, indent=1) + "\n")
-    print(f"wrote {out}")
+    write_results(results, args.json)
     return 0
 
 
