@@ -14,7 +14,7 @@ import pytest
 
 from tcontact.casework import wheel_rail as wr
 from tcontact.geometry import wheelset
-from tcontact.geometry.installation import Installation
+from tcontact.geometry.installation import Installation, installed_rail
 from tcontact.geometry.profiles import rail_60e2, s1002, uic60
 from tcontact.geometry.search import placed_drop, search_placed
 from tcontact.sweep import chunk_cases, run_case, study_from_mapping
@@ -38,6 +38,18 @@ def test_scalar_profile_evaluation_equals_the_array_path_bit_for_bit(profile):
         for g, w in zip(got, want):
             assert g.shape == points.shape and g.dtype == np.float64
             assert g.ravel().tolist() == w[: points.size].tolist(), points
+
+
+def test_an_inclined_rail_placed_at_one_float_gives_the_array_path_bit_for_bit():
+    """PlacedProfile.parameter's float path (the refinement's) against its array path at the
+    same point (a 0-d array: a longer array iterates Newton until its last point converges),
+    on the 1:40 rail over and beyond its lateral range (clipped there, Newton's 30 steps)."""
+    rail = installed_rail(uic60(), Installation())
+    ys = np.concatenate([np.linspace(-0.045, 0.045, 301), np.random.default_rng(3).uniform(-0.036, 0.037, 200)])
+    for y in ys:
+        want = [float(v) for v in rail.surface(np.asarray(y))]
+        assert [float(v) for v in rail.surface(float(y))] == want, y
+        assert float(rail.height(float(y))) == want[0]
 
 
 @pytest.mark.filterwarnings("ignore:All-NaN slice")

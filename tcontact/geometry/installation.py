@@ -136,6 +136,8 @@ class PlacedProfile:
 
     def parameter(self, y_track) -> np.ndarray:
         """Profile parameter u [m] of the points at track lateral positions ``y_track`` [m]."""
+        if isinstance(y_track, (float, np.floating)):
+            return self._scalar_parameter(float(y_track))
         yt = np.asarray(y_track, dtype=np.float64)
         c, s = math.cos(self.angle), math.sin(self.angle)
         p = self.profile
@@ -151,6 +153,26 @@ class PlacedProfile:
             if np.all(np.abs(step) < 1e-13):
                 break
         return u
+
+    def _scalar_parameter(self, yt: float) -> np.float64:
+        """:meth:`parameter` at one float: the same operations in floats (the contact search's
+        refinement asks one point at a time, where numpy's per-call cost dominated)."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        p = self.profile
+        u = min(max((yt - self.y_offset) / c, p.y_min), p.y_max)
+        if s != 0.0:
+            for _ in range(30):
+                z, d1, _ = p.derivatives(u)
+                step = float((self.y_offset + u * c + z * s - yt) / (c + d1 * s))
+                u = min(max(u - step, p.y_min), p.y_max)
+                if abs(step) < 1e-13:
+                    break
+        return np.float64(u)
+
+    def height(self, y_track) -> np.ndarray:
+        """z_t [m] at track lateral positions ``y_track`` [m]: :meth:`surface`'s first value, what
+        the contact search samples and refines."""
+        return self.surface(y_track)[0]
 
     def patch_gap(self, gap, rail: PlacedProfile):
         """The gap of a patch for this placement: ``gap`` as built from the profiles.

@@ -124,7 +124,7 @@ class ContactSearch:
 
     def gap_at(self, y) -> np.ndarray:
         """Vertical gap [m] at track y [m] (wheel lowered onto the rail)."""
-        return self.rail.surface(y)[0] - self.wheel.surface(y)[0]
+        return self.rail.height(y) - self.wheel.height(y)
 
 
 def contact_search(
@@ -165,7 +165,7 @@ def search_placed(
     """:func:`contact_search` for a wheel and a rail already placed in the track frame.
 
     ``wheel_t`` is any placed wheel curve with the interface of :class:`PlacedProfile`
-    (``profile``, ``track_of``, ``surface``, ``y_range``, ``lifted_to``): the installed
+    (``profile``, ``track_of``, ``surface``, ``height``, ``y_range``, ``lifted_to``): the installed
     wheel profile, or the contact locus of a yawed wheelset's wheel.
     """
     wheel, rail = wheel_t.profile, rail_t.profile
@@ -209,9 +209,9 @@ def _minima(wheel_t, rail_t, installation: Installation, step: float, prominence
     y = np.linspace(lo, hi, int(math.ceil((hi - lo) / step)) + 1)
 
     def raw_gap(t):
-        return rail_t.surface(t)[0] - wheel_t.surface(t)[0]
+        return rail_t.height(t) - wheel_t.height(t)
 
-    g = _sampled_rail(rail_t, lo, hi, y) - wheel_t.surface(y)[0]
+    g = _sampled_rail(rail_t, lo, hi, y) - wheel_t.height(y)
     peaks = _gap_minima(y, g, prominence, installation)
     return y, g, peaks, [_refine_minimum(raw_gap, y[k - 1], y[k + 1]) for k in peaks]
 
@@ -221,7 +221,7 @@ _RAIL_SAMPLES: dict[tuple, tuple[Profile, np.ndarray]] = {}
 
 
 def _sampled_rail(rail_t: PlacedProfile, lo: float, hi: float, y: np.ndarray) -> np.ndarray:
-    """rail_t.surface(y)[0] for y = linspace(lo, hi, n), remembered for the last 8 samplings.
+    """rail_t.height(y) for y = linspace(lo, hi, n), remembered for the last 8 samplings.
 
     The rail is narrower than the wheel, so the common range, and with it the sampling, is
     the rail's own for every wheel position: the searches of a roll search or a sweep share it.
@@ -230,7 +230,7 @@ def _sampled_rail(rail_t: PlacedProfile, lo: float, hi: float, y: np.ndarray) ->
     hit = _RAIL_SAMPLES.get(key)
     if hit is not None and hit[0] is rail_t.profile:
         return hit[1]
-    z = rail_t.surface(y)[0]
+    z = rail_t.height(y)
     while len(_RAIL_SAMPLES) >= 8:
         _RAIL_SAMPLES.pop(next(iter(_RAIL_SAMPLES)))
     _RAIL_SAMPLES[key] = (rail_t.profile, z)

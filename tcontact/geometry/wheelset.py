@@ -255,9 +255,14 @@ class WheelLocus(PlacedProfile):
         h = 1e-7
         p = self.profile
         # One locus evaluation of the three parameters (u − h, u + h, u): the search's
-        # refinement calls this at single points, where numpy's per-call cost dominates.
-        _, ys, zs = self.pose.locus(np.stack(np.broadcast_arrays(np.clip(u - h, p.y_min, p.y_max),
-                                                                 np.clip(u + h, p.y_min, p.y_max), u)))
+        # refinement calls this at single points, where numpy's per-call cost dominates (and
+        # np.stack's alone was 10 of a point's 53 µs).
+        if np.ndim(u) == 0:
+            v = float(u)
+            three = np.array([min(max(v - h, p.y_min), p.y_max), min(max(v + h, p.y_min), p.y_max), v])
+        else:
+            three = np.stack(np.broadcast_arrays(np.clip(u - h, p.y_min, p.y_max), np.clip(u + h, p.y_min, p.y_max), u))
+        _, ys, zs = self.pose.locus(three)
         (y0, y1), (z0, z1, z) = ys[:2], zs
         # Linear interpolation of u is exact to O(step²) in y; z and its slope follow from u.
         return z + self.z_offset, (z1 - z0) / (y1 - y0), u
