@@ -21,6 +21,7 @@ import threading
 import time
 import warnings
 from dataclasses import asdict, dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -230,9 +231,12 @@ class Case:
             d[f"{key}_digest"] = profile_digest(d[key])
         return d
 
-    @property
+    @cached_property
     def case_id(self) -> str:
-        """Hash of the inputs (and :data:`CASE_SCHEMA`): the key of a stored result."""
+        """Hash of the inputs (and :data:`CASE_SCHEMA`): the key of a stored result.
+
+        Computed once per object (a study asks it four times a case, in the driver and the
+        worker; the case travels to the worker with it)."""
         text = json.dumps({"schema": CASE_SCHEMA, **self.inputs()}, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 

@@ -120,7 +120,12 @@ class WheelRailGap:
     def load_for_approach(self, approach: float, e_star: float) -> float:
         """Hertz-estimate load [N] for the normal approach ``approach`` [m] (sizes grids)."""
         require_finite_positive("approach", approach, "m")
-        return (approach / self.hertz_approach(1.0, e_star)) ** 1.5
+        # The approach under 1 N, once per gap and E*: the load split's root search asks for it
+        # at every step (2037 Hertz solves of the 210-case A-2.2 study were this one value).
+        memo = self.__dict__.setdefault("_unit_approach", {})
+        if e_star not in memo:
+            memo[e_star] = self.hertz_approach(1.0, e_star)
+        return (approach / memo[e_star]) ** 1.5
 
     def region(self, level: float) -> tuple[float, float, float]:
         """(s_lo, s_hi, x_half) [m] bounding {h < level} around the contact point."""
