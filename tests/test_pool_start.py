@@ -72,9 +72,10 @@ def test_forked_workers_give_the_pressures_of_this_process_bit_for_bit(tmp_path)
 
 def test_a_local_worker_loads_the_small_grids_kernels_and_a_large_grid_its_own_later():
     """prepare_worker(tasks_in_this_thread=True), as the pool's initializer calls it, loads the
-    serial-loop instances only; run_cases in that thread adds nothing; a grid above the serial
-    limit (lowered here to 400 cells so a 40-cell grid counts) then loads the parallel ones
-    itself and gives the serial solve's pressure to round-off (the two loop orders sum alike)."""
+    serial-loop instances of the default (float32) search only; run_cases in that thread adds
+    nothing; a grid above the serial limit (lowered here to 400 cells so a 40-cell grid
+    counts) then loads the parallel ones itself and gives the serial solve's pressure to
+    round-off, and a solve with the float64 search ("fft") its own."""
     code = """
 import json, numpy as np
 from tcontact import backend
@@ -90,10 +91,15 @@ small = grid.solve_grid(QuadraticGap(0.3, 0.3), 1.15e11, load=1e5, settings=sett
 backend.SERIAL_BELOW_CELLS = 400
 large = grid.solve_grid(QuadraticGap(0.3, 0.3), 1.15e11, load=1e5, settings=settings)
 dp = float(np.abs(small.pressure.pressure - large.pressure.pressure).max() / small.pressure.pressure.max())
-print(json.dumps([after_start, after_task, sorted(grid.warmed()), dp]))
+after_large = sorted(grid.warmed())
+grid.solve_grid(QuadraticGap(0.3, 0.3), 1.15e11, load=1e5, settings=grid.GridSettings(cells=40, preconditioner="fft"))
+print(json.dumps([after_start, after_task, after_large, sorted(grid.warmed()), dp]))
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    after_start, after_task, after_large, dp = json.loads(out.strip().splitlines()[-1])
-    assert after_start == after_task == [["cpu", True]]
-    assert after_large == [["cpu", False], ["cpu", True]]
+    after_start, after_task, after_large, after_f64, dp = json.loads(out.strip().splitlines()[-1])
+    assert after_start == after_task == [["cpu", True, "float32"]]
+    assert after_large == [["cpu", False, "float32"], ["cpu", True, "float32"]]
+    # Both loop modes of the float64 search: a grid's coarser levels may fall below the limit.
+    assert after_f64 == [["cpu", False, "float32"], ["cpu", False, "float64"], ["cpu", True, "float32"],
+                         ["cpu", True, "float64"]]
     assert dp < 1e-12

@@ -37,7 +37,7 @@ from ..gaps import QuadraticGap
 from ..geometry.installation import Installation
 from ..geometry.wheelset import WheelsetPosition
 from ..materials import STEEL, Material, combined_modulus
-from ..normal.grid import GridSettings, warm_up
+from ..normal.grid import PRECONDITIONERS, GridSettings, warm_up
 from ..normal.methods import NormalProblem, solve
 from ..results import ContactResult
 from ..subsurface import SUBSURFACE_LOAD_KEY, subsurface_record, tangential_subsurface_record
@@ -428,14 +428,15 @@ def prepare_worker(*, tasks_in_this_thread: bool = False) -> None:
 
     ``tasks_in_this_thread``: every later task of this process runs in this thread (a local
     pool's worker, whose tasks run in its main thread), so only the instances of small grids
-    are loaded now (0.29 s of the 0.68 s of every instance on the 2-core CPU); a large grid's
-    first solve loads its own, in this thread, outside its clock
-    (:func:`tcontact.normal.grid.warm_up`). Later calls in this thread then do nothing.
+    with the default preconditioner are loaded now (0.11 s against 0.21-0.25 s for both search
+    precisions and 0.6-0.7 s for every instance, on the shared 2-core CPU); a solve that needs
+    others (a large grid, another preconditioner) loads them itself, in this thread, outside
+    its clock (:func:`tcontact.normal.grid.warm_up`). Later calls in this thread do nothing.
     """
     if _TASK_THREAD and _TASK_THREAD[0] == threading.get_ident():
         return
     if tasks_in_this_thread:
-        warm_up(1)
+        warm_up(1, PRECONDITIONERS[GridSettings().preconditioner])
         _TASK_THREAD[:] = [threading.get_ident()]
     else:
         warm_up()

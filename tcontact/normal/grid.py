@@ -183,19 +183,23 @@ def cell_size(window: Window, settings: GridSettings) -> tuple[float, float]:
     return window.width / nx, window.height / ny
 
 
-#: (arch, serial loops?) pairs whose kernel instances this process has compiled or loaded.
-_WARMED: set[tuple[str, bool]] = set()
+#: (arch, serial loops?, search precision) of the kernel instances this process has compiled or loaded.
+_WARMED: set[tuple[str, bool, str]] = set()
+#: The precisions of the transforms that steer the search (:data:`PRECONDITIONERS`): each
+#: compiles its own instances of the solver's kernels.
+SEARCH_DTYPES = (np.float64, np.float32)
 
 
-def warm_up(cells: int | None = None) -> float:
+def warm_up(cells: int | None = None, search_dtype: type | None = None) -> float:
     """Compile (or load from the offline cache) the grid kernels once, so wall times exclude JIT.
 
     ``cells``: the instances a solve of that many cells and its coarser levels launches (on
     the CPU the serial loops below :data:`tcontact.backend.SERIAL_BELOW_CELLS` cells, the
-    parallel ones above); None: both loop modes where the policy uses both, for a process
-    whose solves may run in threads other than the one that initialised Taichi (a Dask
-    worker: Taichi compiles only in that thread) and may be of any size. Each loop mode and
-    precision is its own compiled instance; a mode already warm costs nothing.
+    parallel ones above); ``search_dtype``: those of that search precision (np.float32 for the
+    default preconditioner "fft32"). None: every loop mode the policy uses / both precisions,
+    for a process whose solves may run in threads other than the one that initialised Taichi
+    (a Dask worker: Taichi compiles only in that thread) and may be of any size and settings.
+    Each loop mode and precision is its own compiled instance; one already warm costs nothing.
 
     Returns:
         The seconds spent here [s] (0 when everything asked for was warm).
@@ -203,21 +207,24 @@ def warm_up(cells: int | None = None) -> float:
     start = time.perf_counter()
     arch = backend.ensure_initialized()
     sizes = (1, MAX_CELLS) if cells is None else (1, cells)
-    modes = sorted({backend.serial_loops_for(n) for n in sizes} - {serial for a, serial in _WARMED if a == arch})
-    if not modes:
+    dtypes = SEARCH_DTYPES if search_dtype is None else (search_dtype,)
+    todo = sorted({(backend.serial_loops_for(n), np.dtype(d).name) for n in sizes for d in dtypes}
+                  - {(serial, d) for a, serial, d in _WARMED if a == arch})
+    if not todo:
         return 0.0
     conv = DCFFTConvolution(4, 4, 1.0, 1.0, 1.0)
     h = np.linspace(0.0, 1.0, 16).reshape(4, 4)
-    for serial in modes:
+    for serial, dtype in todo:
         conv.serial = serial
-        for dtype in (np.float64, np.float32):  # the preconditioner's kernels compile once per precision
-            solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, search_dtype=dtype, serial=serial)
-        _WARMED.add((arch, serial))
+        solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, search_dtype=np.dtype(dtype).type,
+                          serial=serial)
+        _WARMED.add((arch, serial, dtype))
     return time.perf_counter() - start
 
 
-def warmed() -> frozenset[tuple[str, bool]]:
-    """The (arch, serial loops?) pairs whose kernel instances :func:`warm_up` has loaded here."""
+def warmed() -> frozenset[tuple[str, bool, str]]:
+    """The (arch, serial loops?, search precision name) of the kernel instances :func:`warm_up`
+    has loaded in this process."""
     return frozenset(_WARMED)
 
 
@@ -449,7 +456,7 @@ def solve_grid(
     shape = make_grid(window, dx, dy).shape  # refuses absurd cell counts before any level is solved
     # The kernel instances of this grid and its coarser levels, outside the clock (wall times
     # exclude JIT); a window enlarged past SERIAL_BELOW_CELLS loads the other mode in it.
-    start += warm_up(shape[0] * shape[1])
+    start += warm_up(shape[0] * shape[1], PRECONDITIONERS[settings.preconditioner] or np.float64)
     levels = settings.levels if settings.levels is not None else automatic_levels(window, dx, dy)
     if initial is None and levels > 1:
         initial = _multilevel_start(gap, e_star, load, approach, window, dx, dy, settings, levels, arch)
