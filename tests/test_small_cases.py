@@ -114,3 +114,22 @@ def test_cases_of_one_placement_share_a_task_up_to_a_cap():
     assert sorted(c.case_id for ch in chunks for c in ch) == sorted(c.case_id for c in cases)
     # Many workers: the cap falls to one case a task, as before grouping.
     assert all(len(c) == 1 for c in chunk_cases(cases, workers=8))
+
+
+def test_the_kernel_spectra_of_many_small_grids_stay_cached_and_large_ones_as_before(monkeypatch):
+    """A study's patches each have their own small grid: beyond the last four grids, spectra
+    are kept while they fit KERNEL_CACHE_BYTES (the same array is handed back); with no room
+    (as for large grids) only the last KERNEL_CACHE_ENTRIES stay, as before."""
+    from tcontact.halfspace import convolution
+
+    def spectra(tag: float) -> list:  # a cell size no other test uses: fresh cache entries
+        return [convolution.kernel_spectrum(20 + k, 30, 2e-4 * (1 + tag), 2e-4) for k in range(10)]
+
+    first = spectra(1e-7)
+    assert all(a is b for a, b in zip(first, spectra(1e-7)))
+    monkeypatch.setattr(convolution, "KERNEL_CACHE_BYTES", 0)
+    first = spectra(2e-7)
+    again = spectra(2e-7)  # each recomputed spectrum evicts the oldest again
+    assert not any(a is b for a, b in zip(first, again))
+    kept = [convolution.kernel_spectrum(20 + k, 30, 2e-4 * (1 + 2e-7), 2e-4) for k in range(6, 10)]
+    assert all(a is b for a, b in zip(again[6:], kept))

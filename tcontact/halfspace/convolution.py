@@ -22,7 +22,13 @@ from ..kernels.convolution import crop_from_padded, love_kernel_wrapped
 from .transforms import RealTransform, ScipyPrunedFFT, default_threads, padded_shape
 
 _KERNEL_CACHE: OrderedDict[tuple, np.ndarray] = OrderedDict()
-_KERNEL_CACHE_SIZE = 4
+#: The kernel spectra kept: always the last :data:`KERNEL_CACHE_ENTRIES` grids (a multilevel
+#: solve's levels), and more while they take at most :data:`KERNEL_CACHE_BYTES` together. A
+#: study's small patches each have their own grid (317 shapes in the 507 solves of the
+#: 210-case A-2.2 study at 0.2 mm cells, 40-100 kB a spectrum): four entries missed 446 times.
+KERNEL_CACHE_ENTRIES = 4
+KERNEL_CACHE_BYTES = 64 << 20
+_KERNEL_CACHE_BYTES_USED = [0]
 
 
 def kernel_spectrum(ny: int, nx: int, dx: float, dy: float) -> np.ndarray:
@@ -42,8 +48,9 @@ def kernel_spectrum(ny: int, nx: int, dx: float, dy: float) -> np.ndarray:
     # The kernel fills the whole padded grid, so its transform is a plain rfft2.
     spectrum = np.ascontiguousarray(scipy.fft.rfft2(kernel, workers=default_threads(shape)).real)
     _KERNEL_CACHE[key] = spectrum
-    while len(_KERNEL_CACHE) > _KERNEL_CACHE_SIZE:
-        _KERNEL_CACHE.popitem(last=False)
+    _KERNEL_CACHE_BYTES_USED[0] += spectrum.nbytes
+    while len(_KERNEL_CACHE) > KERNEL_CACHE_ENTRIES and _KERNEL_CACHE_BYTES_USED[0] > KERNEL_CACHE_BYTES:
+        _KERNEL_CACHE_BYTES_USED[0] -= _KERNEL_CACHE.popitem(last=False)[1].nbytes
     return spectrum
 
 
