@@ -133,3 +133,17 @@ def test_the_kernel_spectra_of_many_small_grids_stay_cached_and_large_ones_as_be
     assert not any(a is b for a, b in zip(first, again))
     kept = [convolution.kernel_spectrum(20 + k, 30, 2e-4 * (1 + 2e-7), 2e-4) for k in range(6, 10)]
     assert all(a is b for a, b in zip(again[6:], kept))
+
+
+def test_a_wheel_locus_sampled_from_its_table_equals_track_of_bit_for_bit():
+    """The gap's frame curves read the locus table (and a lowered wheel keeps it): the same
+    numbers as evaluating the locus at those profile points again."""
+    position = wheelset.WheelsetPosition(8e-3, 19.2e-3, -8.6e-3)
+    locus, rail, _ = wheelset.placed_wheel(s1002(), uic60(), Installation(), position)
+    table = locus.table  # what the search reads before it lowers the wheel
+    lowered = locus.lifted_to(1.25e-3)
+    for placed in (locus, lowered, rail):
+        u, y, z = placed.sampled(wheelset.LOCUS_STEP)
+        want_y, want_z = placed.track_of(np.array(u))
+        assert np.array_equal(y, want_y) and np.array_equal(z, want_z)
+    assert lowered.table is table

@@ -213,10 +213,7 @@ def _monotone_run(s: np.ndarray, k: int) -> tuple[int, int]:
 
 def _frame_curve(placed, point: ContactPoint, step: float):
     """The placed profile sampled and expressed in the contact frame: (s, ζ, u) arrays."""
-    p: Profile = placed.profile
-    n = int(math.ceil((p.y_max - p.y_min) / step)) + 1
-    u = np.linspace(p.y_min, p.y_max, n)
-    yt, zt = placed.track_of(u)
+    u, yt, zt = placed.sampled(step)
     c, sn = math.cos(point.contact_angle), math.sin(point.contact_angle)
     dy, dz = yt - point.y_track, zt - point.z_track
     return dy * c - dz * sn, dy * sn + dz * c, u, yt

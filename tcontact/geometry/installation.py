@@ -108,6 +108,15 @@ def incline(y, z, inclination: float):
     return rotate(y, z, math.atan(inclination))
 
 
+#: PlacedProfile.sampled's cache: placement and step -> (profile, (u, y_t, z_t)); the last few only.
+_SAMPLES: dict[tuple, tuple[Profile, tuple]] = {}
+
+
+def clear_samples() -> None:
+    """Forget the remembered profile samplings (benchmarks and tests of cold paths)."""
+    _SAMPLES.clear()
+
+
 @dataclass(frozen=True, eq=False)
 class PlacedProfile:
     """A profile rotated by ``angle`` about its own origin, then moved by (y_offset, z_offset).
@@ -127,6 +136,27 @@ class PlacedProfile:
         """(y_t, z_t) [m] of profile parameters ``u`` [m]."""
         y, z = rotate(u, self.profile.z(u), self.angle)
         return y + self.y_offset, z + self.z_offset
+
+    def sampled(self, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(u, y_t, z_t) [m] of the whole profile every ``step`` [m] of u, each (n,), read-only.
+
+        Remembered for the last 8 placements and steps: each patch gap of a study samples its
+        rail twice (the gap's frame curves and the exact gap's rail distances), every rail the
+        same.
+        """
+        key = (type(self), id(self.profile), self.angle, self.y_offset, self.z_offset, step)
+        hit = _SAMPLES.get(key)
+        if hit is not None and hit[0] is self.profile:
+            return hit[1]
+        p = self.profile
+        u = np.linspace(p.y_min, p.y_max, int(math.ceil((p.y_max - p.y_min) / step)) + 1)
+        y, z = self.track_of(u)
+        for a in (u, y, z):
+            a.setflags(write=False)
+        while len(_SAMPLES) >= 8:
+            _SAMPLES.pop(next(iter(_SAMPLES)))
+        _SAMPLES[key] = (p, (u, y, z))
+        return u, y, z
 
     @property
     def y_range(self) -> tuple[float, float]:

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ..errors import InvalidInputError, NoContactError
-from .installation import Installation, PlacedProfile, installed_rail, installed_wheel, overlap
+from .installation import Installation, PlacedProfile, clear_samples, installed_rail, installed_wheel, overlap
 from .minima import prominent_minima
 from .profiles import MM, Profile
 
@@ -240,6 +240,7 @@ def _sampled_rail(rail_t: PlacedProfile, lo: float, hi: float, y: np.ndarray) ->
 def clear_caches() -> None:
     """Forget the remembered rail samplings (benchmarks and tests of cold paths)."""
     _RAIL_SAMPLES.clear()
+    clear_samples()
 
 
 def _gap_minima(y: np.ndarray, g: np.ndarray, prominence: float, installation: Installation) -> np.ndarray:

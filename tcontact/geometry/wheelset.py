@@ -213,12 +213,18 @@ class WheelLocus(PlacedProfile):
     pose: WheelPose | None = field(default=None, repr=False)
 
     @cached_property
+    def whole_locus(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(u, x, y, z) [m] of the locus over the whole profile every :data:`LOCUS_STEP`, each
+        (n,), before :attr:`table` keeps its monotone run; z without ``z_offset``."""
+        u, f, slope = profile_table(self.profile)
+        return (u, *self.pose.locus_of(u, f, slope))
+
+    @cached_property
     def table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(u, x, y, z) of the locus [m], each shape (n,), y increasing."""
         p = self.profile
-        u, f, slope = profile_table(p)
+        u, x, y, z = self.whole_locus
         n = u.size
-        x, y, z = self.pose.locus_of(u, f, slope)
         # Near a vertical flange tip the yawed locus can fold back laterally: keep the run of
         # increasing y that holds the taping line (the running surface and the flange flank).
         folds = np.flatnonzero(np.diff(y) <= 0)
@@ -236,6 +242,22 @@ class WheelLocus(PlacedProfile):
     def track_of(self, u) -> tuple[np.ndarray, np.ndarray]:
         _, y, z = self.pose.locus(u)
         return y, z + self.z_offset
+
+    def sampled(self, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # At the locus step these are the points of :attr:`whole_locus`, the same numbers
+        # track_of gives (the same profile values, one product of the same length).
+        if step != LOCUS_STEP:
+            return super().sampled(step)
+        u, _, y, z = self.whole_locus
+        return u, y, z + self.z_offset
+
+    def lifted_to(self, z_offset: float) -> WheelLocus:
+        # The locus does not depend on the height: the lowered wheel keeps the tables.
+        lifted = replace(self, z_offset=z_offset)
+        for name in ("whole_locus", "table"):
+            if name in self.__dict__:
+                lifted.__dict__[name] = self.__dict__[name]
+        return lifted
 
     def x_of(self, u) -> np.ndarray:
         """Track x [m] of the locus point of profile parameter ``u`` [m]."""
@@ -308,9 +330,7 @@ class YawedWheelRailGap(WheelRailGap):
         rotated by γ: sampled every 2 µm and read off at s (as the tables are built).
         """
         origin, t, n = self.frame
-        p = self.rail.profile
-        u = np.linspace(p.y_min, p.y_max, int(math.ceil((p.y_max - p.y_min) / LOCUS_STEP)) + 1)
-        y, z = self.rail.track_of(u)
+        _, y, z = self.rail.sampled(LOCUS_STEP)
         s_r = (y - origin[1]) * t[1] + (z - origin[2]) * t[2]
         zeta = (y - origin[1]) * n[1] + (z - origin[2]) * n[2]
         k = int(np.argmin(np.abs(s_r) + np.abs(zeta)))
