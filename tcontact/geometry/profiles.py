@@ -248,7 +248,8 @@ class SectionProfile(Profile):
         points = [self._scalar_derivatives(float(v)) for v in y.flat]
         if any(p is None for p in points):
             return None
-        return tuple(np.array([p[i] for p in points], dtype=np.float64).reshape(y.shape) for i in range(3))
+        z, d1, d2 = np.array(points, dtype=np.float64).T.reshape((3, *y.shape))
+        return z, d1, d2
 
     def _scalar_derivatives(self, y: float) -> tuple | None:
         """:meth:`derivatives` at one float (the same operations, without array overhead),

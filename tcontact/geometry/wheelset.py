@@ -161,8 +161,11 @@ class WheelPose:
         """(x, y, z) [m] of the contact-locus points of profile parameters ``u`` [m]."""
         u = np.asarray(u, dtype=np.float64)
         f, slope, _ = self.profile.derivatives(u)
-        # A vertical flange tip has an infinite slope: its locus angle saturates at ±90°.
-        return self.locus_of(u, f, np.clip(np.nan_to_num(slope, nan=0.0), -1e6, 1e6))
+        # A vertical flange tip has an infinite slope: its locus angle saturates at ±90°. (A
+        # few finite slopes within the limits pass as they are: what the cleaning gives them.)
+        if not (slope.size <= 4 and all(-1e6 <= v <= 1e6 for v in slope.flat)):
+            slope = np.clip(np.nan_to_num(slope, nan=0.0), -1e6, 1e6)
+        return self.locus_of(u, f, slope)
 
     def locus_of(self, u: np.ndarray, f: np.ndarray, slope: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`locus` from the profile's F(u) [m] and F'(u) [-] at ``u`` [m], given; F'
