@@ -5,7 +5,7 @@
 
 The study of ``bench_small.py`` (Manchester A-2.2 placements with load steps, 0.2 mm cells)
 run inline (``executor="inline"``, one Taichi thread, as a pool worker runs) in a fresh process
-per version and round, interleaved; the reference is the commit ``--reference-commit``
+per version and round, interleaved (who goes first alternates); the reference is the commit ``--reference-commit``
 extracted with ``git archive`` and run with that folder first on ``sys.path``. What a worker
 does before its first case is timed first: the import of its modules
 (``tcontact.casework.worker``) and ``prepare_worker`` (``ti.init``, kernels from the offline
@@ -137,7 +137,8 @@ def main() -> int:
         source = reference_tree(args.reference_commit, tmp / "reference")
         for r in range(args.repeat):
             round_ = {"load_average": load_average()}
-            for label, src in (("this", None), ("reference", source)):
+            order = (("this", None), ("reference", source))
+            for label, src in order if r % 2 == 0 else order[::-1]:  # who goes first alternates
                 round_[label] = phases_process(mapping, str(tmp / f"{label}{r}"), src)
             results["rounds"].append(round_)
             print(f"round {r + 1} (load {round_['load_average']:.1f}): study CPU this "
