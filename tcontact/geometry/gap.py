@@ -131,12 +131,12 @@ class WheelRailGap:
         """(s_lo, s_hi, x_half) [m] bounding {h < level} around the contact point."""
         inside = self.lateral < level
         k0 = int(np.argmin(self.lateral))
-        lo = k0
-        while lo > 0 and inside[lo - 1]:
-            lo -= 1
-        hi = k0
-        while hi < self.s.size - 1 and inside[hi + 1]:
-            hi += 1
+        # The run of ``inside`` around k0: from the nearest point outside on either side (a
+        # walk point by point took 0.4 ms over a patch's thousands of 2 µm table steps).
+        left = np.flatnonzero(~inside[:k0])
+        lo = int(left[-1]) + 1 if left.size else 0
+        right = np.flatnonzero(~inside[k0 + 1 :])
+        hi = k0 + int(right[0]) if right.size else self.s.size - 1
         seg = slice(lo, hi + 1)
         room = np.clip(level - self.lateral[seg], 0.0, None)
         x_half = float(np.max(np.sqrt(2.0 * self.rolling_radius[seg] * room / self.projection[seg])))
