@@ -34,7 +34,7 @@ _KERNEL_CACHE_BYTES_USED = [0]
 def kernel_spectrum(ny: int, nx: int, dx: float, dy: float) -> np.ndarray:
     """Real spectrum of the wrapped Love kernel for an ny × nx grid of dx × dy cells [m].
 
-    Shape (Ly, Lx//2 + 1), for unit pressure and unit E*. Cached for the last few grids.
+    Shape (Ly, Lx//2 + 1), for unit pressure and unit E*. Cached (:data:`KERNEL_CACHE_BYTES`).
     """
     shape = padded_shape(ny, nx)
     key = (ny, nx, float(dx), float(dy), shape)
