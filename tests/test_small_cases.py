@@ -14,7 +14,7 @@ import pytest
 
 from tcontact.casework import wheel_rail as wr
 from tcontact.geometry import wheelset
-from tcontact.geometry.installation import Installation
+from tcontact.geometry.installation import Installation, installed_rail
 from tcontact.geometry.profiles import rail_60e2, s1002, uic60
 from tcontact.geometry.search import placed_drop, search_placed
 from tcontact.sweep import chunk_cases, run_case, study_from_mapping
@@ -31,6 +31,25 @@ def test_scalar_profile_evaluation_equals_the_array_path_bit_for_bit(profile):
         for scalar_input in (float(y), np.asarray(y)):
             got = profile.derivatives(scalar_input)
             assert [float(v) for v in got] == [z[k], d1[k], d2[k]], (y, got)
+    # Arrays of up to SCALAR_POINTS points go point by point: the same numbers and shapes.
+    for points in (ys[:1], ys[3:6], ys[-4:].reshape(2, 2)):
+        got = profile.derivatives(points)
+        want = profile.derivatives(np.concatenate([points.ravel(), ys[6:3000]]))
+        for g, w in zip(got, want):
+            assert g.shape == points.shape and g.dtype == np.float64
+            assert g.ravel().tolist() == w[: points.size].tolist(), points
+
+
+def test_an_inclined_rail_placed_at_one_float_gives_the_array_path_bit_for_bit():
+    """PlacedProfile.parameter's float path (the refinement's) against its array path at the
+    same point (a 0-d array: a longer array iterates Newton until its last point converges),
+    on the 1:40 rail over and beyond its lateral range (clipped there, Newton's 30 steps)."""
+    rail = installed_rail(uic60(), Installation())
+    ys = np.concatenate([np.linspace(-0.045, 0.045, 301), np.random.default_rng(3).uniform(-0.036, 0.037, 200)])
+    for y in ys:
+        want = [float(v) for v in rail.surface(np.asarray(y))]
+        assert [float(v) for v in rail.surface(float(y))] == want, y
+        assert float(rail.height(float(y))) == want[0]
 
 
 @pytest.mark.filterwarnings("ignore:All-NaN slice")
@@ -95,3 +114,36 @@ def test_cases_of_one_placement_share_a_task_up_to_a_cap():
     assert sorted(c.case_id for ch in chunks for c in ch) == sorted(c.case_id for c in cases)
     # Many workers: the cap falls to one case a task, as before grouping.
     assert all(len(c) == 1 for c in chunk_cases(cases, workers=8))
+
+
+def test_the_kernel_spectra_of_many_small_grids_stay_cached_and_large_ones_as_before(monkeypatch):
+    """A study's patches each have their own small grid: beyond the last four grids, spectra
+    are kept while they fit KERNEL_CACHE_BYTES (the same array is handed back); with no room
+    (as for large grids) only the last KERNEL_CACHE_ENTRIES stay, as before."""
+    from tcontact.halfspace import convolution
+
+    def spectra(tag: float) -> list:  # a cell size no other test uses: fresh cache entries
+        return [convolution.kernel_spectrum(20 + k, 30, 2e-4 * (1 + tag), 2e-4) for k in range(10)]
+
+    first = spectra(1e-7)
+    assert all(a is b for a, b in zip(first, spectra(1e-7)))
+    monkeypatch.setattr(convolution, "KERNEL_CACHE_BYTES", 0)
+    first = spectra(2e-7)
+    again = spectra(2e-7)  # each recomputed spectrum evicts the oldest again
+    assert not any(a is b for a, b in zip(first, again))
+    kept = [convolution.kernel_spectrum(20 + k, 30, 2e-4 * (1 + 2e-7), 2e-4) for k in range(6, 10)]
+    assert all(a is b for a, b in zip(again[6:], kept))
+
+
+def test_a_wheel_locus_sampled_from_its_table_equals_track_of_bit_for_bit():
+    """The gap's frame curves read the locus table (and a lowered wheel keeps it): the same
+    numbers as evaluating the locus at those profile points again."""
+    position = wheelset.WheelsetPosition(8e-3, 19.2e-3, -8.6e-3)
+    locus, rail, _ = wheelset.placed_wheel(s1002(), uic60(), Installation(), position)
+    table = locus.table  # what the search reads before it lowers the wheel
+    lowered = locus.lifted_to(1.25e-3)
+    for placed in (locus, lowered, rail):
+        u, y, z = placed.sampled(wheelset.LOCUS_STEP)
+        want_y, want_z = placed.track_of(np.array(u))
+        assert np.array_equal(y, want_y) and np.array_equal(z, want_z)
+    assert lowered.table is table

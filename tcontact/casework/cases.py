@@ -17,9 +17,11 @@ import json
 import math
 import os
 import socket
+import threading
 import time
 import warnings
 from dataclasses import asdict, dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -35,7 +37,7 @@ from ..gaps import QuadraticGap
 from ..geometry.installation import Installation
 from ..geometry.wheelset import WheelsetPosition
 from ..materials import STEEL, Material, combined_modulus
-from ..normal.grid import GridSettings, warm_up
+from ..normal.grid import PRECONDITIONERS, GridSettings, warm_up
 from ..normal.methods import NormalProblem, solve
 from ..results import ContactResult
 from ..subsurface import SUBSURFACE_LOAD_KEY, subsurface_record, tangential_subsurface_record
@@ -229,9 +231,12 @@ class Case:
             d[f"{key}_digest"] = profile_digest(d[key])
         return d
 
-    @property
+    @cached_property
     def case_id(self) -> str:
-        """Hash of the inputs (and :data:`CASE_SCHEMA`): the key of a stored result."""
+        """Hash of the inputs (and :data:`CASE_SCHEMA`): the key of a stored result.
+
+        Computed once per object (a study asks it four times a case, in the driver and the
+        worker; the case travels to the worker with it)."""
         text = json.dumps({"schema": CASE_SCHEMA, **self.inputs()}, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -409,11 +414,29 @@ def run_cases(cases: list[Case]) -> list[CaseResult]:
     return [run_case(c) for c in cases]
 
 
-def prepare_worker() -> None:
-    """Initialise Taichi and compile every grid kernel once per process (idempotent).
+#: [the thread of this process that runs every one of its tasks], once
+#: :func:`prepare_worker` was told so (a local pool's worker); empty until then.
+_TASK_THREAD: list[int] = []
+
+
+def prepare_worker(*, tasks_in_this_thread: bool = False) -> None:
+    """Initialise Taichi and compile the grid kernels once per process (idempotent).
 
     Taichi compiles only in the thread that initialised it, and a Dask worker runs its tasks
-    in pool threads that come and go: compiling everything up front, in the thread that
-    initialises Taichi, keeps later tasks on other threads to calling compiled kernels.
+    in pool threads that come and go: compiling every kernel instance up front, in the thread
+    that initialises Taichi, keeps later tasks on other threads to calling compiled kernels.
+
+    ``tasks_in_this_thread``: every later task of this process runs in this thread (a local
+    pool's worker, whose tasks run in its main thread), so only the instances of small grids
+    with the default preconditioner are loaded now (0.11 s against 0.21-0.25 s for both search
+    precisions and 0.6-0.7 s for every instance, on the shared 2-core CPU); a solve that needs
+    others (a large grid, another preconditioner) loads them itself, in this thread, outside
+    its clock (:func:`tcontact.normal.grid.warm_up`). Later calls in this thread do nothing.
     """
-    warm_up()
+    if _TASK_THREAD and _TASK_THREAD[0] == threading.get_ident():
+        return
+    if tasks_in_this_thread:
+        warm_up(1, PRECONDITIONERS[GridSettings().preconditioner])
+        _TASK_THREAD[:] = [threading.get_ident()]
+    else:
+        warm_up()

@@ -120,18 +120,23 @@ class WheelRailGap:
     def load_for_approach(self, approach: float, e_star: float) -> float:
         """Hertz-estimate load [N] for the normal approach ``approach`` [m] (sizes grids)."""
         require_finite_positive("approach", approach, "m")
-        return (approach / self.hertz_approach(1.0, e_star)) ** 1.5
+        # The approach under 1 N, once per gap and E*: the load split's root search asks for it
+        # at every step (2037 Hertz solves of the 210-case A-2.2 study were this one value).
+        memo = self.__dict__.setdefault("_unit_approach", {})
+        if e_star not in memo:
+            memo[e_star] = self.hertz_approach(1.0, e_star)
+        return (approach / memo[e_star]) ** 1.5
 
     def region(self, level: float) -> tuple[float, float, float]:
         """(s_lo, s_hi, x_half) [m] bounding {h < level} around the contact point."""
         inside = self.lateral < level
         k0 = int(np.argmin(self.lateral))
-        lo = k0
-        while lo > 0 and inside[lo - 1]:
-            lo -= 1
-        hi = k0
-        while hi < self.s.size - 1 and inside[hi + 1]:
-            hi += 1
+        # The run of ``inside`` around k0: from the nearest point outside on either side (a
+        # walk point by point took 0.4 ms over a patch's thousands of 2 µm table steps).
+        left = np.flatnonzero(~inside[:k0])
+        lo = int(left[-1]) + 1 if left.size else 0
+        right = np.flatnonzero(~inside[k0 + 1 :])
+        hi = k0 + int(right[0]) if right.size else self.s.size - 1
         seg = slice(lo, hi + 1)
         room = np.clip(level - self.lateral[seg], 0.0, None)
         x_half = float(np.max(np.sqrt(2.0 * self.rolling_radius[seg] * room / self.projection[seg])))
@@ -208,10 +213,7 @@ def _monotone_run(s: np.ndarray, k: int) -> tuple[int, int]:
 
 def _frame_curve(placed, point: ContactPoint, step: float):
     """The placed profile sampled and expressed in the contact frame: (s, ζ, u) arrays."""
-    p: Profile = placed.profile
-    n = int(math.ceil((p.y_max - p.y_min) / step)) + 1
-    u = np.linspace(p.y_min, p.y_max, n)
-    yt, zt = placed.track_of(u)
+    u, yt, zt = placed.sampled(step)
     c, sn = math.cos(point.contact_angle), math.sin(point.contact_angle)
     dy, dz = yt - point.y_track, zt - point.z_track
     return dy * c - dz * sn, dy * sn + dz * c, u, yt

@@ -108,6 +108,15 @@ def incline(y, z, inclination: float):
     return rotate(y, z, math.atan(inclination))
 
 
+#: PlacedProfile.sampled's cache: placement and step -> (profile, (u, y_t, z_t)); the last few only.
+_SAMPLES: dict[tuple, tuple[Profile, tuple]] = {}
+
+
+def clear_samples() -> None:
+    """Forget the remembered profile samplings (benchmarks and tests of cold paths)."""
+    _SAMPLES.clear()
+
+
 @dataclass(frozen=True, eq=False)
 class PlacedProfile:
     """A profile rotated by ``angle`` about its own origin, then moved by (y_offset, z_offset).
@@ -128,6 +137,27 @@ class PlacedProfile:
         y, z = rotate(u, self.profile.z(u), self.angle)
         return y + self.y_offset, z + self.z_offset
 
+    def sampled(self, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(u, y_t, z_t) [m] of the whole profile every ``step`` [m] of u, each (n,), read-only.
+
+        Remembered for the last 8 placements and steps: each patch gap of a study samples its
+        rail twice (the gap's frame curves and the exact gap's rail distances), every rail the
+        same.
+        """
+        key = (type(self), id(self.profile), self.angle, self.y_offset, self.z_offset, step)
+        hit = _SAMPLES.get(key)
+        if hit is not None and hit[0] is self.profile:
+            return hit[1]
+        p = self.profile
+        u = np.linspace(p.y_min, p.y_max, int(math.ceil((p.y_max - p.y_min) / step)) + 1)
+        y, z = self.track_of(u)
+        for a in (u, y, z):
+            a.setflags(write=False)
+        while len(_SAMPLES) >= 8:
+            _SAMPLES.pop(next(iter(_SAMPLES)))
+        _SAMPLES[key] = (p, (u, y, z))
+        return u, y, z
+
     @property
     def y_range(self) -> tuple[float, float]:
         """Track y of the profile's two ends [m] (sorted)."""
@@ -136,6 +166,8 @@ class PlacedProfile:
 
     def parameter(self, y_track) -> np.ndarray:
         """Profile parameter u [m] of the points at track lateral positions ``y_track`` [m]."""
+        if isinstance(y_track, (float, np.floating)):
+            return self._scalar_parameter(float(y_track))
         yt = np.asarray(y_track, dtype=np.float64)
         c, s = math.cos(self.angle), math.sin(self.angle)
         p = self.profile
@@ -151,6 +183,26 @@ class PlacedProfile:
             if np.all(np.abs(step) < 1e-13):
                 break
         return u
+
+    def _scalar_parameter(self, yt: float) -> np.float64:
+        """:meth:`parameter` at one float: the same operations in floats (the contact search's
+        refinement asks one point at a time, where numpy's per-call cost dominated)."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        p = self.profile
+        u = min(max((yt - self.y_offset) / c, p.y_min), p.y_max)
+        if s != 0.0:
+            for _ in range(30):
+                z, d1, _ = p.derivatives(u)
+                step = float((self.y_offset + u * c + z * s - yt) / (c + d1 * s))
+                u = min(max(u - step, p.y_min), p.y_max)
+                if abs(step) < 1e-13:
+                    break
+        return np.float64(u)
+
+    def height(self, y_track) -> np.ndarray:
+        """z_t [m] at track lateral positions ``y_track`` [m]: :meth:`surface`'s first value, what
+        the contact search samples and refines."""
+        return self.surface(y_track)[0]
 
     def patch_gap(self, gap, rail: PlacedProfile):
         """The gap of a patch for this placement: ``gap`` as built from the profiles.

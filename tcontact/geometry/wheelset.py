@@ -161,19 +161,30 @@ class WheelPose:
         """(x, y, z) [m] of the contact-locus points of profile parameters ``u`` [m]."""
         u = np.asarray(u, dtype=np.float64)
         f, slope, _ = self.profile.derivatives(u)
+        # A vertical flange tip has an infinite slope: its locus angle saturates at ±90°. (A
+        # few finite slopes within the limits pass as they are: what the cleaning gives them.)
+        if not (slope.size <= 4 and all(-1e6 <= v <= 1e6 for v in slope.flat)):
+            slope = np.clip(np.nan_to_num(slope, nan=0.0), -1e6, 1e6)
         return self.locus_of(u, f, slope)
 
     def locus_of(self, u: np.ndarray, f: np.ndarray, slope: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`locus` from the profile's F(u) [m] and F'(u) [-] at ``u`` [m], given."""
+        """:meth:`locus` from the profile's F(u) [m] and F'(u) [-] at ``u`` [m], given; F'
+        finite and within ±1e6, as :func:`profile_table` holds it (cleaning the 65 000 points
+        of a pose's table again cost 0.1 ms of its 2.3 ms)."""
         r = self.nominal_radius + f
         rot = self.rotation
         # a sin θ + b cos θ = R01 r'  (R00 = cos ψ, R02 = sin ψ sin φ, R01 = −sin ψ cos φ)
         a, b = rot[0, 0], rot[0, 2]
-        # A vertical flange tip has an infinite slope: its locus angle saturates at ±90°.
-        rhs = rot[0, 1] * np.clip(np.nan_to_num(slope, nan=0.0), -1e6, 1e6)
+        rhs = rot[0, 1] * slope
         theta = np.arcsin(np.clip(rhs / math.hypot(a, b), -1.0, 1.0)) - math.atan2(b, a)
-        body = np.stack([r * np.sin(theta), self.axle_offset + u, r * np.cos(theta)])
-        track = self.centre[:, None] + rot @ body.reshape(3, -1)
+        # The body-frame points written in place and turned by one product: the same numbers
+        # as stacking them (a table of 65 000 points 2.26 -> 1.98 ms).
+        body = np.empty((3, theta.size))
+        for row, value in ((0, np.sin(theta)), (2, np.cos(theta))):
+            np.multiply(r.reshape(-1), value.reshape(-1), out=body[row])
+        np.add(self.axle_offset, u.reshape(-1), out=body[1])
+        track = np.matmul(rot, body)
+        track += self.centre[:, None]
         x, y, z = (c.reshape(u.shape) for c in track)
         return x, y, z
 
@@ -211,12 +222,18 @@ class WheelLocus(PlacedProfile):
     pose: WheelPose | None = field(default=None, repr=False)
 
     @cached_property
+    def whole_locus(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(u, x, y, z) [m] of the locus over the whole profile every :data:`LOCUS_STEP`, each
+        (n,), before :attr:`table` keeps its monotone run; z without ``z_offset``."""
+        u, f, slope = profile_table(self.profile)
+        return (u, *self.pose.locus_of(u, f, slope))
+
+    @cached_property
     def table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(u, x, y, z) of the locus [m], each shape (n,), y increasing."""
         p = self.profile
-        u, f, slope = profile_table(p)
+        u, x, y, z = self.whole_locus
         n = u.size
-        x, y, z = self.pose.locus_of(u, f, slope)
         # Near a vertical flange tip the yawed locus can fold back laterally: keep the run of
         # increasing y that holds the taping line (the running surface and the flange flank).
         folds = np.flatnonzero(np.diff(y) <= 0)
@@ -234,6 +251,22 @@ class WheelLocus(PlacedProfile):
     def track_of(self, u) -> tuple[np.ndarray, np.ndarray]:
         _, y, z = self.pose.locus(u)
         return y, z + self.z_offset
+
+    def sampled(self, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # At the locus step these are the points of :attr:`whole_locus`, the same numbers
+        # track_of gives (the same profile values, one product of the same length).
+        if step != LOCUS_STEP:
+            return super().sampled(step)
+        u, _, y, z = self.whole_locus
+        return u, y, z + self.z_offset
+
+    def lifted_to(self, z_offset: float) -> WheelLocus:
+        # The locus does not depend on the height: the lowered wheel keeps the tables.
+        lifted = replace(self, z_offset=z_offset)
+        for name in ("whole_locus", "table"):
+            if name in self.__dict__:
+                lifted.__dict__[name] = self.__dict__[name]
+        return lifted
 
     def x_of(self, u) -> np.ndarray:
         """Track x [m] of the locus point of profile parameter ``u`` [m]."""
@@ -253,9 +286,14 @@ class WheelLocus(PlacedProfile):
         h = 1e-7
         p = self.profile
         # One locus evaluation of the three parameters (u − h, u + h, u): the search's
-        # refinement calls this at single points, where numpy's per-call cost dominates.
-        _, ys, zs = self.pose.locus(np.stack(np.broadcast_arrays(np.clip(u - h, p.y_min, p.y_max),
-                                                                 np.clip(u + h, p.y_min, p.y_max), u)))
+        # refinement calls this at single points, where numpy's per-call cost dominates (and
+        # np.stack's alone was 10 of a point's 53 µs).
+        if np.ndim(u) == 0:
+            v = float(u)
+            three = np.array([min(max(v - h, p.y_min), p.y_max), min(max(v + h, p.y_min), p.y_max), v])
+        else:
+            three = np.stack(np.broadcast_arrays(np.clip(u - h, p.y_min, p.y_max), np.clip(u + h, p.y_min, p.y_max), u))
+        _, ys, zs = self.pose.locus(three)
         (y0, y1), (z0, z1, z) = ys[:2], zs
         # Linear interpolation of u is exact to O(step²) in y; z and its slope follow from u.
         return z + self.z_offset, (z1 - z0) / (y1 - y0), u
@@ -301,9 +339,7 @@ class YawedWheelRailGap(WheelRailGap):
         rotated by γ: sampled every 2 µm and read off at s (as the tables are built).
         """
         origin, t, n = self.frame
-        p = self.rail.profile
-        u = np.linspace(p.y_min, p.y_max, int(math.ceil((p.y_max - p.y_min) / LOCUS_STEP)) + 1)
-        y, z = self.rail.track_of(u)
+        _, y, z = self.rail.sampled(LOCUS_STEP)
         s_r = (y - origin[1]) * t[1] + (z - origin[2]) * t[2]
         zeta = (y - origin[1]) * n[1] + (z - origin[2]) * n[2]
         k = int(np.argmin(np.abs(s_r) + np.abs(zeta)))
