@@ -25,8 +25,9 @@ iteration of the solver is 3 launches (``direction_from_padded`` or ``update_dir
 (``gap_mask_from_padded``): a launch costs more than a pass over a small grid. The price is
 paid once per process: a kernel instance (one per loop mode and search precision) loaded from
 Taichi's offline cache is still compiled by LLVM in each process, in a time that grows with its
-loops (measured), so the fused kernels take longer to load than the single-pass ones did (``warm_up`` 1.0–1.2 s
-of CPU against 0.5–0.6 s, one thread, benchmarks/RESULTS.md). Folding the rescale into
+loops (measured), so the fused kernels take longer to load than the single-pass ones did (one thread: the
+instances of a small solve 0.21–0.26 s of CPU against 0.14–0.18 s, all four 0.81–0.87 s
+against 0.46–0.52 s; benchmarks/RESULTS.md). Folding the rescale into
 ``step_and_project`` as well (2 launches an iteration without departures) was measured 5 %
 faster per small solve and dropped: its kernel took ~40 ms more to load per instance. The scalar
 formulas in the kernels are compiled with Taichi's fast math (FMA contraction), so they may
