@@ -470,3 +470,29 @@ def test_a_killed_pool_process_loses_no_case(tmp_path):
     assert killed, "no pool worker was found to kill"
     assert report.retries >= 1 and report.lost == 0 and report.complete and not report.failed
     assert sorted(report.table.column("case_id").to_pylist()) == sorted(c.case_id for c in study.cases())
+
+
+class _InterruptInFinalizer:
+    """Sends SIGINT to this process from ``__del__``: the handler's KeyboardInterrupt is raised
+    inside the finalizer, where Python prints and drops it (as in a ZipFile's ``__del__``)."""
+
+    def __del__(self):
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(100_000):  # the handler runs here, between bytecodes of the finalizer
+            pass
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
+def test_ctrl_c_lost_in_a_finalizer_still_stops_the_study(tmp_path):
+    seen = []
+
+    def on_case(result):
+        seen.append(result.case_id)
+        if len(seen) == 2:
+            _InterruptInFinalizer()  # dropped at once: its __del__ runs here
+
+    study = quad_study()
+    report = run_study(study, tmp_path, executor="inline", progress=False, on_case=on_case)
+    # Stopped at the next result, as if the KeyboardInterrupt had not been lost.
+    assert report.interrupted and len(seen) == 2 < len(study.cases())
+    assert sorted(p.stem for p in (tmp_path / "cases").iterdir()) == sorted(seen)

@@ -393,20 +393,34 @@ class _Progress:
             self.bar.stop()
 
 
+@dataclass
+class _InterruptFlag:
+    """Whether Ctrl-C or SIGTERM reached the driver.
+
+    The signal handler raises KeyboardInterrupt, but Python swallows an exception raised
+    while a finalizer runs (``__del__``, e.g. a ZipFile's of the Parquet writer), so the loops
+    that store results also check this flag and stop where the exception was lost.
+    """
+
+    received: bool = False
+
+
 @contextlib.contextmanager
 def _interrupts_as_keyboard():
-    """Ctrl-C and SIGTERM raise KeyboardInterrupt in the driver (main thread only)."""
+    """Ctrl-C and SIGTERM raise KeyboardInterrupt in the driver (main thread only); yields the :class:`_InterruptFlag`."""
+    flag = _InterruptFlag()
     if threading.current_thread() is not threading.main_thread():
-        yield
+        yield flag
         return
-    old_int = signal.signal(signal.SIGINT, signal.default_int_handler)
 
-    def on_term(signum, frame):
+    def on_signal(signum, frame):
+        flag.received = True
         raise KeyboardInterrupt
 
-    old_term = signal.signal(signal.SIGTERM, on_term)
+    old_int = signal.signal(signal.SIGINT, on_signal)
+    old_term = signal.signal(signal.SIGTERM, on_signal)
     try:
-        yield
+        yield flag
     finally:
         signal.signal(signal.SIGINT, old_int)
         signal.signal(signal.SIGTERM, old_term)
@@ -474,9 +488,10 @@ def _run_in_store(store: StudyStore, study: Study, *, executor, processes, sched
     # Threads for local pool workers are set from the local worker count; an external cluster's
     # workers keep their own environment.
     n_workers = 1 if executor == "inline" else (workers or processes or (os.cpu_count() or 1))
-    with _interrupts_as_keyboard(), _worker_environment(n_workers):
+    with _interrupts_as_keyboard() as interrupts, _worker_environment(n_workers):
         _compute(pending, store, report, _Run(executor, processes, scheduler, workers, chunk, progress, on_case,
-                                              ids if write_outputs else None, study.name))
+                                              ids if write_outputs else None, study.name, interrupts))
+    report.interrupted = report.interrupted or interrupts.received
     report.failed_stored = [c for c in ids if store.is_done(c) and not _case_ok(store.read_case(c))]
     if write_outputs:
         _write_outputs(store, study, ids, report, recording)
@@ -501,6 +516,7 @@ class _Run:
     on_case: Callable[[CaseResult], None] | None
     table_ids: list | None  # rewrite results.parquet every TABLE_REFRESH_S for these (None: never)
     name: str
+    interrupts: _InterruptFlag
 
 
 def _compute(pending: list[Case], store: StudyStore, report: StudyReport, run: _Run) -> None:
@@ -543,6 +559,9 @@ def _drain(runner, todo, store: StudyStore, report: StudyReport, bar: _Progress,
     lost: list[list[Case]] = []
     last_table = time.monotonic()
     for chunk_, outcome in runner.results(todo):
+        if run.interrupts.received:
+            # A KeyboardInterrupt lost in a finalizer: stop here as the exception would have.
+            raise KeyboardInterrupt
         if isinstance(outcome, BaseException):
             lost.append(chunk_)
             continue
@@ -563,7 +582,7 @@ def _drain(runner, todo, store: StudyStore, report: StudyReport, bar: _Progress,
 def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: StudyReport, recording) -> None:
     """results.parquet/csv, the plots and the recording of the stored cases."""
     try:
-        with _interrupts_as_keyboard():
+        with _interrupts_as_keyboard() as interrupts:
             report.table = store.write_tables(ids, csv=study.csv)
             if study.plots and store.writable:
                 # Imported here: matplotlib costs a driver that writes no plots 0.45 s of start.
@@ -571,6 +590,7 @@ def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: Stud
 
                 write_plots(report.table, study, store)
             record_study(report.table, study, store.root, recording)
+        report.interrupted = report.interrupted or interrupts.received
     except KeyboardInterrupt:
         # Every finished case is stored; the tables (atomic) may be the previous ones,
         # and the next run writes them again.
