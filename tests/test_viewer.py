@@ -122,6 +122,19 @@ def viewer(tmp_path_factory):
         client.quit()
 
 
+def try_screenshot(viewer, view_id: str) -> bytes | None:
+    """PNG of a view, or None while the viewer says the view is not there (yet): a view id
+    can vanish for a moment while the viewer swaps in a recording's blueprint (seen once
+    under load: "View not found")."""
+    try:
+        return viewer.take_screenshot(view_id, max_size=SCREENSHOT_SIZE)
+    except Exception as exc:  # the client's error type is not public; the message is
+        if "not found" not in str(exc).lower():
+            raise
+        time.sleep(0.2)
+        return None
+
+
 def screenshot_view(viewer, path: Path, view_name: str, timeout: float = 20.0) -> np.ndarray:
     """Open ``path`` in the viewer; RGB screenshot of the named view once it is stable."""
     from PIL import Image
@@ -143,11 +156,12 @@ def screenshot_view(viewer, path: Path, view_name: str, timeout: float = 20.0) -
     previous = None
     # Chunks load lazily: wait until two screenshots agree.
     while time.monotonic() < deadline:
-        png = viewer.take_screenshot(view_id, max_size=SCREENSHOT_SIZE)
-        if png == previous:
+        png = try_screenshot(viewer, view_id)
+        if png is not None and png == previous:
             break
         previous = png
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+    assert previous is not None, f"view {view_id} could not be captured within {timeout} s"
+    return np.asarray(Image.open(io.BytesIO(previous)).convert("RGB"))
 
 
 def components(mask: np.ndarray) -> list[np.ndarray]:
@@ -270,11 +284,12 @@ def stable_screenshot(viewer, view_id: str, timeout: float = 15.0) -> np.ndarray
     deadline = time.monotonic() + timeout
     previous = None
     while time.monotonic() < deadline:
-        png = viewer.take_screenshot(view_id, max_size=SCREENSHOT_SIZE)
-        if png == previous:
+        png = try_screenshot(viewer, view_id)
+        if png is not None and png == previous:
             break
         previous = png
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+    assert previous is not None, f"view {view_id} could not be captured within {timeout} s"
+    return np.asarray(Image.open(io.BytesIO(previous)).convert("RGB"))
 
 
 def content_share(rgb: np.ndarray, threshold: float = 40.0) -> float:
