@@ -142,10 +142,17 @@ class Solution:
 
 
 def warm_up_tcontact() -> None:
-    """Compile tcontact's kernels (JIT or offline cache) so that timed solves exclude it."""
+    """Compile tcontact's kernels (JIT or offline cache) so that timed solves exclude it.
+
+    A solve loads only the kernel instances of its own grid size (serial loops below
+    ``SERIAL_BELOW_CELLS`` cells, parallel above), so the warm-up solve alone would leave a
+    large grid's instances to be loaded in its timed solve: ``warm_up()`` loads them all.
+    """
     from tcontact import solve_grid
+    from tcontact.normal.grid import warm_up
 
     solve_grid(QuadraticGap(0.3, 0.3), combined_modulus(STEEL, STEEL), load=LOAD, settings=GridSettings(cells=16))
+    warm_up()
 
 
 def solve_tcontact(problem: GridProblem, tol: float) -> Solution:
