@@ -131,41 +131,16 @@ def best(repeat: int, study, **kwargs) -> float:
     return min(timed(study, **kwargs)[0] for _ in range(repeat))
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--cases", type=int, default=40)
-    ap.add_argument("--cells", type=int, default=256)
-    ap.add_argument("--repeat", type=int, default=3, help="rounds of measurements")
-    ap.add_argument("--overhead-cases", type=int, default=400)
-    ap.add_argument("--json", default="out/bench_sweep.json")
-    args = ap.parse_args()
+def worker_rounds(study, args) -> dict:
+    """Rounds of (plain 1, plain 2, Dask 1, Dask 2, pool 1, pool 2) and their summary.
 
-    from tcontact import files
-    from tcontact.casework.cases import prepare_worker
-
-    prepare_worker()
-    timed(hertz_study(2), executor="inline")  # imports (pyarrow, matplotlib) outside the clock
-    results: dict = {"cases": args.cases, "cells": args.cells, "cpus": os.cpu_count(), "repeat": args.repeat,
-                     "python": platform.python_version(), "machine": platform.machine(),
-                     "load_average_start": load_average()}
-    study = grid_study(args.cases, args.cells)
-    r = args.repeat
-
-    # Serial reference in this process (Taichi limited to one thread like a worker).
-    inline_wall, inline_rows = timed(study, executor="inline", write_outputs=False)
-    solver = sum(row["case_wall_s"] for row in inline_rows)
-    results["inline_s"] = inline_wall
-    results["case_compute_s"] = solver / args.cases
-    print(f"{args.cases} grid cases, {args.cells} cells: inline {inline_wall:.2f} s "
-          f"({1e3 * solver / args.cases:.0f} ms of solving per case)", flush=True)
-
-    # Rounds of (plain 1, plain 2, Dask 1, Dask 2, pool 1, pool 2), interleaved so that a slow
-    # phase of a shared machine hits both worker counts alike; the speed-up of each path is
-    # the median over rounds of t(1 worker) / t(2 workers) of the same round.
+    Interleaved so that a slow phase of a shared machine hits both worker counts alike; the
+    speed-up of each path is the median over rounds of t(1 worker) / t(2 workers) of the same round.
+    """
     cl1, cl2 = WarmCluster(1), WarmCluster(2)
     rounds = []
     try:
-        for _ in range(r):
+        for _ in range(args.repeat):
             t = {}
             for n in (1, 2):
                 t[f"ceiling_{n}_s"] = ceiling(args.cases, args.cells, n)
@@ -180,7 +155,7 @@ def main() -> int:
     finally:
         cl1.close()
         cl2.close()
-    results["rounds"] = rounds
+    results: dict = {"rounds": rounds}
     for key in rounds[0]:
         results[key] = min(t[key] for t in rounds)
     for path in ("ceiling", "dask", "local"):
@@ -195,16 +170,23 @@ def main() -> int:
     print(f"median speed-up 1 -> 2 workers: plain processes {results['speedup_ceiling']:.2f} (the machine), "
           f"Dask {results['speedup_dask']:.2f}, local pool {results['speedup_local']:.2f} "
           f"({results['speedup_local_without_startup']:.2f} without start-up)", flush=True)
+    return results
 
-    # Per-case overhead: the marginal wall time of one more (trivial) case, from two study
-    # sizes, so start-up cancels. Without fsync, which costs every path the same ~3 ms.
+
+def per_case_overhead(args) -> dict:
+    """The marginal wall time [ms] of one more (trivial) case on each path, from two study sizes.
+
+    Start-up cancels in the difference. Without fsync, which costs every path the same ~3 ms.
+    """
+    from tcontact import files
+
     files.DURABLE = False
     small, large = 20, 20 + args.overhead_cases
     over: dict = {}
 
     def marginal(**kwargs) -> float:
-        t_small = best(r, hertz_study(small), **kwargs)
-        t_large = best(r, hertz_study(large), **kwargs)
+        t_small = best(args.repeat, hertz_study(small), **kwargs)
+        t_large = best(args.repeat, hertz_study(large), **kwargs)
         return 1e3 * (t_large - t_small) / (large - small)
 
     over["inline_ms"] = marginal(executor="inline", write_outputs=False)
@@ -216,13 +198,42 @@ def main() -> int:
         cluster.close()
     over["local_chunk1_ms"] = marginal(executor="local", processes=1, chunk=1, write_outputs=False)
     over["local_auto_ms"] = marginal(executor="local", processes=1, write_outputs=False)
-    results["overhead_ms_per_case"] = over
     print(f"marginal wall time per Hertz case (one worker, no fsync; inline = computing + storing): "
           f"inline {over['inline_ms']:.2f} ms")
     print(f"  Dask (warm worker):  {over['dask_chunk1_ms']:.2f} ms one case per task, "
           f"{over['dask_auto_ms']:.2f} ms grouped ({MAX_CHUNK_TEXT})")
     print(f"  local pool:          {over['local_chunk1_ms']:.2f} ms one case per task, "
           f"{over['local_auto_ms']:.2f} ms grouped")
+    return over
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--cases", type=int, default=40)
+    ap.add_argument("--cells", type=int, default=256)
+    ap.add_argument("--repeat", type=int, default=3, help="rounds of measurements")
+    ap.add_argument("--overhead-cases", type=int, default=400)
+    ap.add_argument("--json", default="out/bench_sweep.json")
+    args = ap.parse_args()
+
+    from tcontact.casework.cases import prepare_worker
+
+    prepare_worker()
+    timed(hertz_study(2), executor="inline")  # imports (pyarrow, matplotlib) outside the clock
+    results: dict = {"cases": args.cases, "cells": args.cells, "cpus": os.cpu_count(), "repeat": args.repeat,
+                     "python": platform.python_version(), "machine": platform.machine(),
+                     "load_average_start": load_average()}
+    study = grid_study(args.cases, args.cells)
+
+    # Serial reference in this process (Taichi limited to one thread like a worker).
+    inline_wall, inline_rows = timed(study, executor="inline", write_outputs=False)
+    solver = sum(row["case_wall_s"] for row in inline_rows)
+    results["inline_s"] = inline_wall
+    results["case_compute_s"] = solver / args.cases
+    print(f"{args.cases} grid cases, {args.cells} cells: inline {inline_wall:.2f} s "
+          f"({1e3 * solver / args.cases:.0f} ms of solving per case)", flush=True)
+    results.update(worker_rounds(study, args))
+    results["overhead_ms_per_case"] = per_case_overhead(args)
     write_results(results, args.json)
     return 0
 
