@@ -60,7 +60,7 @@ class ProfileSummary:
 
 
 def smoothing_label(summary: ProfileSummary) -> str:
-    """The smoothing in words and mm: "none", "1 mm" or "adaptive 0.76–1.75 mm"."""
+    """The smoothing in words and mm: "none", "1 mm" or "adaptive 0.74–1.73 mm"."""
     if not summary.smoothing:
         return "none"
     lo, hi = (v / 1e-3 for v in summary.smoothing_range)

@@ -289,9 +289,9 @@ _UNITS = LENGTH_UNITS
 #: adaptive length (0.5–3 mm along the profile, tcontact.geometry.smoothing; this value is
 #: only the weights' reference there), cleaner points (a tabulated exact shape) none. The
 #: smoothing keeps detected arc-joint curvature jumps. With 3 µm noise on 0.1 mm points of a
-#: worn S1002/60E1 pair the grid's p_max came within −1.98 … +4.18 % (11 of 12 seeds within
-#: 3 %) and the area within −3.00 … +2.03 % of the noise-free shapes over 12 seeds at
-#: −4 … +4 mm (benchmarks/worn_smoothing.py, docs/geometry.md); built-in profiles are never
+#: worn S1002/60E1 pair the grid's p_max came within −2.54 … +3.52 % and the area within
+#: −3.28 … +2.01 % of the noise-free shapes over 24 seeds at −4 … +4 mm, 23 of 24 seeds within
+#: 3 % in each (benchmarks/worn_smoothing.py, docs/geometry.md); built-in profiles are never
 #: smoothed.
 DEFAULT_SMOOTHING = 1.0 * MM
 NOISE_FOR_SMOOTHING = 0.1e-6
