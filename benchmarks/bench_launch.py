@@ -1,7 +1,7 @@
 """Python-side cost of one Taichi kernel launch by its arguments (issue 17): separate arrays against one stack.
 
     .venv/bin/python benchmarks/bench_launch.py [--shape 25x43] [--calls 3000] [--threads 1]
-        [--json out/bench_launch.json]
+        [--batch 1,4,16,64] [--json out/bench_launch.json]
 
 On a small grid a launch of the solver's kernels costs far more than its arithmetic, and most
 of it is Taichi's per-argument work in Python (the template key of each ndarray argument and
@@ -13,7 +13,12 @@ of it is Taichi's per-argument work in Python (the template key of each ndarray 
   Python ints (compile-time constants in the kernel), for k = 4 and 8;
 - ``scalars_s``: one (ny, nx) ndarray plus s float64 scalar arguments, s = 0, 4, 8;
 - ``template``: one ndarray with and without a trailing ``serial: ti.template()`` argument;
-- ``numpy_k``: the same k-field update in numpy (what the arithmetic costs without a launch).
+- ``numpy_k``: the same k-field update in numpy (what the arithmetic costs without a launch);
+- with ``--batch``: for each batch size K, ``stacked_8``'s update on K stacks (K, 8, ny, nx) in
+  one launch (``batched_8``) and one pruned zero-padded float32 transform pair (the solver's
+  search precision; scipy.fft on the last two axes, one thread, as ``ScipyPrunedFFT``) of K
+  fields (K, ny, nx), per batch and per problem: the bound of what batching K small cases of
+  one grid shape would save on the launches and transforms of an iteration.
 
 Every loop runs serially (``ti.loop_config(serialize=True)``), as the solver's kernels do on
 grids this small. The probe kernels are in ``kernels/launch_probes.py`` (Taichi kernels live in
@@ -28,7 +33,10 @@ import sys
 import time
 
 import numpy as np
+import scipy.fft
 from tcontact.kernels import launch_probes as lp
+
+from tcontact.halfspace.transforms import padded_shape
 
 
 def numpy_update(fields: list[np.ndarray]) -> None:
@@ -79,11 +87,53 @@ def check_stacked(ny: int, nx: int) -> float:
     return float(np.abs(stack[7] - sep[7]).max())
 
 
+def pruned_pair(fields: np.ndarray, padded: tuple[int, int]) -> np.ndarray:
+    """K⁻¹-style pair of a batch (K, ny, nx): rfft of the rows padded to Lx, fft of the columns
+    padded to Ly, a (unit) spectral scale, and back, keeping the first ny rows (as ScipyPrunedFFT)."""
+    ly, lx = padded
+    ny = fields.shape[-2]
+    spec = scipy.fft.fft(scipy.fft.rfft(fields, n=lx, axis=-1, workers=1), n=ly, axis=-2, overwrite_x=True, workers=1)
+    spec *= 1.0
+    cols = scipy.fft.ifft(spec, axis=-2, overwrite_x=True, workers=1)
+    return scipy.fft.irfft(cols[..., :ny, :], n=lx, axis=-1, workers=1)
+
+
+def median_us(call, calls: int) -> float:
+    """Median wall time [µs] of ``call()`` over ``calls`` calls (after one untimed call)."""
+    call()
+    times = []
+    for _ in range(calls):
+        t0 = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1e6
+
+
+def batch_costs(ny: int, nx: int, sizes: list[int], calls: int) -> list[dict]:
+    """Per batch size K: one launch of ``batched_8`` and one float32 pruned pair, per batch and per problem [µs]."""
+    rng = np.random.default_rng(2)
+    rows = []
+    for k in sizes:
+        stack = rng.random((k, 8, ny, nx))
+        fields = rng.random((k, ny, nx)).astype(np.float32)
+        n = max(20, calls // k)
+        launch = median_us(lambda: lp.batched_8(stack), n)  # noqa: B023 (called at once)
+        pair = median_us(lambda: pruned_pair(fields, padded_shape(ny, nx)), n)  # noqa: B023
+        rows.append({"K": k, "launch_us": launch, "launch_per_problem_us": launch / k, "pair_us": pair,
+                     "pair_per_problem_us": pair / k})
+    print("| K | batched_8 launch [µs] | per problem [µs] | float32 pair [µs] | per problem [µs] |\n|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['K']} | {r['launch_us']:.1f} | {r['launch_per_problem_us']:.1f} | {r['pair_us']:.1f} | "
+              f"{r['pair_per_problem_us']:.1f} |")
+    return rows
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--shape", default="25x43", help="(ny)x(nx) of the fields")
     ap.add_argument("--calls", type=int, default=3000)
     ap.add_argument("--threads", type=int, default=1, help="Taichi CPU threads (TI_CPU_MAX_NUM_THREADS)")
+    ap.add_argument("--batch", default="", help="comma-separated batch sizes K for the batching bound (default none)")
     ap.add_argument("--json", help="write the medians here")
     args = ap.parse_args()
     os.environ["TI_CPU_MAX_NUM_THREADS"] = str(args.threads)
@@ -116,10 +166,11 @@ def main() -> int:
     print(f"per scalar argument {(med['scalars_8'] - med['scalars_0']) / 8:.2f} µs; "
           f"serial template argument {med['template_yes'] - med['template_no']:.2f} µs")
     print(f"separate_8 and stacked_8 agree to {check_stacked(ny, nx):.1e}")
+    batch = batch_costs(ny, nx, [int(v) for v in args.batch.split(",")], args.calls) if args.batch else []
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"shape": [ny, nx], "calls": args.calls, "median_us": med, "load_average": os.getloadavg()}, fh,
-                      indent=1)
+            json.dump({"shape": [ny, nx], "calls": args.calls, "median_us": med, "batch": batch,
+                       "load_average": os.getloadavg()}, fh, indent=1)
     return 0
 
 

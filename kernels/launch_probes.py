@@ -2,7 +2,8 @@
 
 No solver uses them. They exist to measure Taichi's Python-side launch path on a small grid
 (issue 17): k separate (ny, nx) float64 ndarrays against one (k, ny, nx) stack whose slots
-are compile-time constants, scalar arguments, and a ``serial`` template argument. Every loop
+are compile-time constants, scalar arguments, a ``serial`` template argument, and a batch of
+problems (K, k, ny, nx) in one launch (what batching small cases would save). Every loop
 runs serially (``ti.loop_config(serialize=True)``), as the solver's kernels do on grids that
 small. Fields are float64, indexed [iy, ix] (stacked: [slot, iy, ix]).
 """
@@ -11,6 +12,7 @@ import taichi as ti
 
 F2 = ti.types.ndarray(dtype=ti.f64, ndim=2)
 F3 = ti.types.ndarray(dtype=ti.f64, ndim=3)
+F4 = ti.types.ndarray(dtype=ti.f64, ndim=4)
 #: Slots of the stacked probe fields (compile-time constants inside the kernels).
 S0, S1, S2, S3, S4, S5, S6, S7 = range(8)
 
@@ -46,6 +48,17 @@ def stacked_8(s: F3):
         for ix in range(s.shape[2]):
             s[S7, iy, ix] = (s[S0, iy, ix] + 0.5 * s[S1, iy, ix] * s[S2, iy, ix] + s[S3, iy, ix] * s[S4, iy, ix]
                              - s[S5, iy, ix] * s[S6, iy, ix])
+
+
+@ti.kernel
+def batched_8(s: F4):
+    """``stacked_8``'s arithmetic on each of a batch of stacks, shape (K, 8, ny, nx), in one launch."""
+    ti.loop_config(serialize=True)
+    for b in range(s.shape[0]):
+        for iy in range(s.shape[2]):
+            for ix in range(s.shape[3]):
+                s[b, S7, iy, ix] = (s[b, S0, iy, ix] + 0.5 * s[b, S1, iy, ix] * s[b, S2, iy, ix]
+                                    + s[b, S3, iy, ix] * s[b, S4, iy, ix] - s[b, S5, iy, ix] * s[b, S6, iy, ix])
 
 
 @ti.kernel
