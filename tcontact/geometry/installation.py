@@ -18,13 +18,17 @@ used for the rail inclination (φ = atan(inclination), about the crown) and the 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TypeVar
 
 import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import InvalidInputError, NoContactError
 from .profiles import MM, Profile
+
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -110,6 +114,22 @@ def incline(y, z, inclination: float):
 
 #: PlacedProfile.sampled's cache: placement and step -> (profile, (u, y_t, z_t)); the last few only.
 _SAMPLES: dict[tuple, tuple[Profile, tuple]] = {}
+#: Samplings each such cache keeps (the oldest goes first).
+SAMPLINGS_KEPT = 8
+
+
+def remembered_sampling(cache: dict, key: tuple, profile: Profile, compute: Callable[[], T]) -> T:
+    """The value ``cache`` holds for ``key`` if it was computed for this very ``profile``
+    object (its id is part of the key and may be reused), else ``compute()``, stored there
+    with the last :data:`SAMPLINGS_KEPT` others."""
+    hit = cache.get(key)
+    if hit is not None and hit[0] is profile:
+        return hit[1]
+    value = compute()
+    while len(cache) >= SAMPLINGS_KEPT:
+        cache.pop(next(iter(cache)))
+    cache[key] = (profile, value)
+    return value
 
 
 def clear_samples() -> None:
@@ -140,22 +160,19 @@ class PlacedProfile:
     def sampled(self, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(u, y_t, z_t) [m] of the whole profile every ``step`` [m] of u, each (n,), read-only.
 
-        Remembered for the last 8 placements and steps: each patch gap of a study samples its
-        rail twice (the gap's frame curves and the exact gap's rail distances), every rail the
-        same.
+        Remembered for the last :data:`SAMPLINGS_KEPT` placements and steps: each patch gap of
+        a study samples its rail twice (the gap's frame curves and the exact gap's rail
+        distances), every rail the same.
         """
         key = (type(self), id(self.profile), self.angle, self.y_offset, self.z_offset, step)
-        hit = _SAMPLES.get(key)
-        if hit is not None and hit[0] is self.profile:
-            return hit[1]
+        return remembered_sampling(_SAMPLES, key, self.profile, lambda: self._sample(step))
+
+    def _sample(self, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         p = self.profile
         u = np.linspace(p.y_min, p.y_max, int(math.ceil((p.y_max - p.y_min) / step)) + 1)
         y, z = self.track_of(u)
         for a in (u, y, z):
             a.setflags(write=False)
-        while len(_SAMPLES) >= 8:
-            _SAMPLES.pop(next(iter(_SAMPLES)))
-        _SAMPLES[key] = (p, (u, y, z))
         return u, y, z
 
     @property

@@ -22,7 +22,15 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ..errors import InvalidInputError, NoContactError
-from .installation import Installation, PlacedProfile, clear_samples, installed_rail, installed_wheel, overlap
+from .installation import (
+    Installation,
+    PlacedProfile,
+    clear_samples,
+    installed_rail,
+    installed_wheel,
+    overlap,
+    remembered_sampling,
+)
 from .minima import prominent_minima
 from .profiles import MM, Profile
 
@@ -221,20 +229,14 @@ _RAIL_SAMPLES: dict[tuple, tuple[Profile, np.ndarray]] = {}
 
 
 def _sampled_rail(rail_t: PlacedProfile, lo: float, hi: float, y: np.ndarray) -> np.ndarray:
-    """rail_t.height(y) for y = linspace(lo, hi, n), remembered for the last 8 samplings.
+    """rail_t.height(y) for y = linspace(lo, hi, n), remembered for the last few samplings
+    (:func:`~tcontact.geometry.installation.remembered_sampling`).
 
     The rail is narrower than the wheel, so the common range, and with it the sampling, is
     the rail's own for every wheel position: the searches of a roll search or a sweep share it.
     """
     key = (type(rail_t), id(rail_t.profile), rail_t.angle, rail_t.y_offset, rail_t.z_offset, lo, hi, y.size)
-    hit = _RAIL_SAMPLES.get(key)
-    if hit is not None and hit[0] is rail_t.profile:
-        return hit[1]
-    z = rail_t.height(y)
-    while len(_RAIL_SAMPLES) >= 8:
-        _RAIL_SAMPLES.pop(next(iter(_RAIL_SAMPLES)))
-    _RAIL_SAMPLES[key] = (rail_t.profile, z)
-    return z
+    return remembered_sampling(_RAIL_SAMPLES, key, rail_t.profile, lambda: rail_t.height(y))
 
 
 def clear_caches() -> None:
