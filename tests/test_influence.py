@@ -60,7 +60,7 @@ def test_dcfft_equals_direct_sum(ny, nx, dx, dy, taichi_cpu):
     np.testing.assert_allclose(fft, direct, rtol=1e-12, atol=1e-14 * np.abs(direct).max())
 
 
-@pytest.mark.parametrize("library", ["ScipyPrunedFFT", "Ducc0PrunedFFT", "CrossoverFFT"])
+@pytest.mark.parametrize("library", ["ScipyPrunedFFT", "Ducc0PrunedFFT"])
 @pytest.mark.parametrize("workers", [1, 2])
 @pytest.mark.parametrize("dtype, rtol", [(np.float64, 1e-12), (np.float32, 2e-6)])
 def test_dcfft_threads_and_single_precision_equal_direct_sum(library, workers, dtype, rtol, taichi_cpu):

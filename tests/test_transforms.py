@@ -12,17 +12,18 @@ import pytest
 
 from tcontact.halfspace import transforms
 from tcontact.halfspace.transforms import (
-    CrossoverFFT,
+    DEFAULT_TRANSFORM,
     Ducc0PrunedFFT,
     ScipyPrunedFFT,
     padded_shape,
+    row_length,
 )
 
 # Odd and even, one-row and one-column grids, the small-patch sizes of a study (25×43, 39×40).
 SHAPES = [(1, 1), (1, 7), (2, 5), (5, 1), (3, 4), (25, 43), (39, 40), (16, 33)]
 # Round-off of one pair relative to the largest value: float64 at ~1e-16 × log N, float32 at ~1e-7 × log N.
 RTOL = {np.float64: 1e-12, np.float32: 1e-5}
-TRANSFORMS = [ScipyPrunedFFT, Ducc0PrunedFFT, CrossoverFFT]
+TRANSFORMS = [ScipyPrunedFFT, Ducc0PrunedFFT]
 
 
 def fields(shape, dtype, seed):
@@ -40,10 +41,13 @@ def reference(field, factor):
 
 
 def assert_pair(result, expected, dtype):
+    """``result`` (ny, Lx' >= Lx): its first Lx columns ``expected`` (ny, Lx), the columns beyond zero."""
     assert result.dtype == dtype and result.flags.c_contiguous
-    assert result.shape == expected.shape
+    lx = expected.shape[1]
+    assert result.shape[0] == expected.shape[0] and result.shape[1] >= lx
+    np.testing.assert_array_equal(result[:, lx:], 0.0)
     scale = np.abs(expected).max()
-    assert np.abs(result - expected).max() <= RTOL[dtype] * scale
+    assert np.abs(result[:, :lx] - expected).max() <= RTOL[dtype] * scale
 
 
 @pytest.mark.parametrize("make", TRANSFORMS)
@@ -131,7 +135,7 @@ def test_two_threads_at_once(make):
             for i in (first, first + 1):
                 field, factor = cases[i]
                 out = fft.product(field, factor, padded_shape(*field.shape))
-                if np.abs(out - expected[i]).max() > RTOL[field.dtype.type] * np.abs(expected[i]).max():
+                if np.abs(out[:, : expected[i].shape[1]] - expected[i]).max() > RTOL[field.dtype.type] * np.abs(expected[i]).max():
                     errors.append(i)
 
     threads = [threading.Thread(target=work, args=(k,)) for k in (0, 2)]
@@ -142,16 +146,28 @@ def test_two_threads_at_once(make):
     assert errors == []
 
 
-def test_crossover_rule_and_workers():
-    """float64 pairs and small float32 pairs go to ducc0, float32 pairs from DUCC0_FLOAT32_BELOW points to scipy."""
-    fft = CrossoverFFT()
-    big = (transforms.DUCC0_FLOAT32_BELOW // 1024, 1024)
-    assert fft.choice((49, 90), np.float32) is fft.ducc0
-    assert fft.choice((49, 90), np.complex128) is fft.ducc0
-    assert fft.choice(big, np.float64) is fft.ducc0
-    assert fft.choice(big, np.float32) is fft.scipy
-    assert fft.choice(big, np.complex64) is fft.scipy
+def test_default_transform_rows_and_workers(monkeypatch):
+    """The default transform is ducc0's; its float32 rows are padded off power-of-two strides
+    (row_length), its float64 rows not; a pair on a power-of-two padded grid whose layout is too
+    large to keep (fresh buffers, the rows buffer returned) is exact in both precisions."""
+    assert isinstance(DEFAULT_TRANSFORM, Ducc0PrunedFFT)
+    assert row_length(2048, np.float32) == 2048 + transforms.FLOAT32_ROW_PAD
+    assert row_length(2048, np.complex64) == 2048 + transforms.FLOAT32_ROW_PAD
+    assert row_length(2048, np.float64) == 2048
+    assert transforms.FLOAT32_ROW_PAD * 4 % 64 == 0  # whole cache lines: rows stay aligned
+    shape = (20, 32)  # padded (40, 64): Lx a power of two
+    for dtype in (np.float32, np.float64):
+        field, factor = fields(shape, dtype, seed=5)
+        expected = reference(field, factor)
+        out = Ducc0PrunedFFT().product(field, factor, padded_shape(*shape))
+        assert out.shape == (20, row_length(64, dtype))
+        assert_pair(out, expected, dtype)
+        fresh = Ducc0PrunedFFT()
+        with monkeypatch.context() as patch:
+            patch.setattr(transforms, "BUFFER_BYTES", 100)
+            assert_pair(fresh.product(field, factor, padded_shape(*shape)), expected, dtype)
+            assert len(fresh._local.buffers) == 0
     assert Ducc0PrunedFFT(workers=2).threads((49, 90)) == 2
     for bad in (0, 1.5, True):
         with pytest.raises(ValueError, match="workers"):
-            CrossoverFFT(workers=bad)
+            Ducc0PrunedFFT(workers=bad)

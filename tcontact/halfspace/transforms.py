@@ -8,10 +8,11 @@ that the crop drops coming back — half the row work, measured 1.3–2.8× fast
 padded ``rfft2``/``irfft2`` pair (256² to 1024², one thread).
 
 - :class:`ScipyPrunedFFT`: scipy.fft (pocketfft), the padding done by its ``n=`` argument.
-- :class:`Ducc0PrunedFFT`: ducc0.fft (the successor of pocketfft, by its author), writing
-  into per-thread buffers: no padding copies, the column pass in place.
-- :class:`CrossoverFFT` (the default): per pair the one measured faster, by
-  :func:`prefers_ducc0`.
+- :class:`Ducc0PrunedFFT` (the default, :data:`DEFAULT_TRANSFORM`): ducc0.fft (the successor
+  of pocketfft, by its author), writing into per-thread buffers: no padding copies, the column
+  pass in place, float32 rows off power-of-two strides (:func:`row_length`). Measured faster
+  than :class:`ScipyPrunedFFT` for every pair, both precisions, 49×90 to 3087×4096 padded
+  points (benchmarks/RESULTS.md, "Issue 17: float32 rows off power-of-two strides").
 
 A GPU or other transform can replace them by providing the three methods of
 :class:`RealTransform`.
@@ -45,13 +46,15 @@ class RealTransform(Protocol):
         """Spectrum (Ly, Lx//2 + 1), complex128 (complex64 for float32), of the (ny, nx) field zero-padded to (Ly, Lx)."""
 
     def inverse(self, spectrum: np.ndarray, padded_shape: tuple[int, int], shape: tuple[int, int]) -> np.ndarray:
-        """The first ny rows (ny, Lx) of irfft2(spectrum), C-contiguous; may overwrite ``spectrum``.
+        """The first ny rows of irfft2(spectrum) as the first Lx columns of a C-contiguous (ny, Lx') array.
 
-        The caller crops the first nx columns (fused with scaling in a kernel).
+        Lx' >= Lx: an implementation may pad its rows (columns from Lx on are then zero; see
+        :func:`row_length`). May overwrite ``spectrum``. The caller crops the first nx columns
+        (fused with scaling in a kernel).
         """
 
     def product(self, field: np.ndarray, factor: np.ndarray, padded_shape: tuple[int, int]) -> np.ndarray:
-        """``inverse(forward(field) · factor)``: the first ny rows (ny, Lx) of the padded cyclic product.
+        """``inverse(forward(field) · factor)``: the first ny rows of the padded cyclic product, as :meth:`inverse`.
 
         ``factor``: a real spectrum (Ly, Lx//2 + 1) in the field's precision.
         """
@@ -59,11 +62,6 @@ class RealTransform(Protocol):
 
 #: Padded grids of at least this many points (Ly·Lx) are transformed with several threads.
 THREADED_FROM = 1 << 20
-
-#: float32 pairs on padded grids of fewer points than this go to ducc0, larger ones to scipy
-#: (float64 pairs always to ducc0); see :func:`prefers_ducc0` for the measurements.
-DUCC0_FLOAT32_BELOW = 1 << 18
-
 
 def available_cores() -> int:
     """Cores this process may run on (its affinity mask where the platform has one)."""
@@ -94,28 +92,22 @@ def spectrum_dtype(dtype) -> type:
     return np.complex64 if real_dtype(dtype) is np.float32 else np.complex128
 
 
-def prefers_ducc0(padded_shape: tuple[int, int], dtype) -> bool:
-    """Whether ducc0 measured faster than scipy for a pair on ``padded_shape`` in ``dtype``.
+#: Extra elements at the end of each float32 row buffer of :class:`Ducc0PrunedFFT`; see :func:`row_length`.
+FLOAT32_ROW_PAD = 16
 
-    The rule: every float64 pair, and float32 pairs on fewer than :data:`DUCC0_FLOAT32_BELOW`
-    (2^18) padded points. Measured 2026-12-15 05:58–06:11 UTC on the 2-core VM, ducc0 0.42,
-    scipy 1.17, threads as :func:`default_threads`; one ``padded_product`` (both transforms and
-    the spectral multiply), process time, best of 8 interleaved, with 32 MB of other memory
-    written before each call (as the solver's kernels do); padded grid: scipy / ducc0 [ms] —
 
-    - float32: 49×90 0.042 / 0.028 (cache warm); 300×512 0.87 / 0.93; 385×512 1.13 / 1.13;
-      480×640 1.61 / 1.61; 600×800 2.61 / 2.36; 686×900 3.57 / 2.95; 576×1024 3.50 / 4.17;
-      784×1024 5.13 / 5.85; 1568×2048 (2 threads, wall, cache warm) 14.4 / 14.5; 3087×4096
-      (2 threads, wall, cache warm) 75 / 99. Above 2^18 points ducc0 wins on some row lengths
-      and loses on powers of two (the benchmark grids), so scipy keeps those.
-    - float64: 49×90 0.053 / 0.029 (cache warm); 385×512 1.93 / 1.56; 576×1024 8.30 / 5.68;
-      784×1024 12.5 / 6.5; 1568×2048 (2 threads, wall, cache warm) 26.8 / 19.0; 3087×4096 (the
-      same) 170 / 119.
+def row_length(lx: int, dtype) -> int:
+    """Elements per row of a real row buffer of padded length ``lx`` in :class:`Ducc0PrunedFFT`.
 
-    Whole Hertz solves with this rule against scipy alone: benchmarks/RESULTS.md, "Issue 17:
-    ducc0 transforms".
+    float32 rows are ``lx`` + :data:`FLOAT32_ROW_PAD` long. ducc0 (0.42) transforms several
+    rows at once (SIMD across rows); with a row stride of a multiple of 4 KiB (float32 rows of
+    1024, 2048, 4096 points: every padded grid of a power-of-two window) those rows fall on
+    the same cache sets, and its float32 c2r / r2c of 771 rows of 2048 took 8.4 / 3.3 ms
+    against 2.5 / 2.3 ms with 16 floats more per row (1541 rows of 4096: 34 / 13 ms against
+    7.9 / 7.2 ms; 385 × 1024: 2.1 / 0.7 against 0.45 / 0.50 ms; no difference at 512 or 1000
+    points or in float64; one thread, best of 10, 2026-12-25, benchmarks/RESULTS.md).
     """
-    return real_dtype(dtype) is np.float64 or padded_shape[0] * padded_shape[1] < DUCC0_FLOAT32_BELOW
+    return lx + FLOAT32_ROW_PAD if real_dtype(dtype) is np.float32 else lx
 
 
 class PerThreadTransform:
@@ -177,12 +169,15 @@ class ScipyPrunedFFT(PerThreadTransform):
 #: both precisions) ...
 BUFFER_ENTRIES = 6
 #: ... taking at most this many bytes together; a layout larger than this by itself gets
-#: fresh buffers for each call. A 1024² Hertz solve (1024×771 cells) keeps 38 MB (its fine
-#: float64 layout) + 14 MB (the 512² level in both precisions) + small ones.
-BUFFER_BYTES = 64 << 20
-#: The same limit for :class:`ScipyPrunedFFT`'s spectrum buffers, which serve the large float32
-#: pairs (:func:`prefers_ducc0`): the fine level of a 4096² solve alone keeps 202 MB
-#: (6174 × 4097 complex64), the 2048² level below it 50 MB.
+#: fresh buffers for each call. A grid's pairs use three layouts: K in float32 (rows
+#: ny × (Lx + 16) float32, spectrum Ly × (Lx/2 + 1) complex64, ~24 B per fine cell), K in
+#: float64 (~48 B per cell) and the preconditioner's C⁻¹ in float32 (~8 B per cell). Kept: a
+#: 1024² Hertz solve (1024×771 cells) 64 MB for its fine level and 16 MB for the 512² one; a
+#: 2048² solve 253 MB (2048×1541) + its coarse levels' (LRU); a 4096² solve its fine float32
+#: layouts, 303 + 101 MB (4096×3082), while its float64 one, 607 MB, is made afresh for
+#: each of its three pairs (its rows buffer then carries the result back).
+BUFFER_BYTES = 448 << 20
+#: The same limit for :class:`ScipyPrunedFFT`'s spectrum buffers (Ly × (Lx/2 + 1) complex per layout).
 SCIPY_BUFFER_BYTES = 256 << 20
 #: Two threads for :func:`multiply_in_halves`.
 _MULTIPLY_POOL = ThreadPoolExecutor(max_workers=2, thread_name_prefix="tcontact-multiply")
@@ -225,13 +220,15 @@ def multiply_in_halves(spectrum: np.ndarray, factor: np.ndarray, threads: int) -
 
 
 class Ducc0PrunedFFT(PerThreadTransform):
-    """ducc0.fft with pruned row transforms, in reusable per-thread buffers.
+    """ducc0.fft with pruned row transforms, in reusable per-thread buffers (the default transform).
 
     Two buffers per (padded shape, field shape, precision) and thread: the padded rows
-    (ny, Lx), whose columns from nx on stay zero, and the spectrum (Ly, Lx//2 + 1), whose rows
-    from ny on are zero before each pair. Both are consumed within one call; every returned
-    array is freshly allocated, so a caller may hold any number of them. Per thread
-    (``threading.local``), since a Dask executor may run cases in threads of one process.
+    (ny, :func:`row_length`), whose columns from nx on stay zero, and the spectrum
+    (Ly, Lx//2 + 1), whose rows from ny on are zero before each pair. Both are consumed within
+    one call; every returned array is freshly allocated, so a caller may hold any number of
+    them (a layout too large to keep, :data:`BUFFER_BYTES`, is made afresh for the call, and its
+    rows buffer then carries the result back). Per thread (``threading.local``), since a Dask
+    executor may run cases in threads of one process.
     """
 
     def _buffers(self, field: np.ndarray, padded_shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -241,19 +238,20 @@ class Ducc0PrunedFFT(PerThreadTransform):
         complex_dtype = spectrum_dtype(dtype)
         (rows, spectrum), kept = kept_buffers(
             self._local, (ly, lx, ny, nx, dtype),
-            lambda: (np.zeros((ny, lx), dtype), np.zeros((ly, lx // 2 + 1), complex_dtype)), BUFFER_BYTES)
+            lambda: (np.zeros((ny, row_length(lx, dtype)), dtype), np.zeros((ly, lx // 2 + 1), complex_dtype)),
+            BUFFER_BYTES)
         rows[:, :nx] = field
         return rows, spectrum, kept
 
     def _rows_forward(self, field: np.ndarray, padded_shape: tuple[int, int], threads: int):
-        """The padded-row transforms of ``field`` into the first ny rows of the spectrum buffer."""
+        """The padded-row transforms of ``field`` into the first ny rows of the spectrum buffer; (rows, spectrum, kept)."""
         rows, spectrum, kept = self._buffers(field, padded_shape)
-        ducc0.fft.r2c(rows, axes=(1,), out=spectrum[: field.shape[0]], nthreads=threads)
-        return spectrum, kept
+        ducc0.fft.r2c(rows[:, : padded_shape[1]], axes=(1,), out=spectrum[: field.shape[0]], nthreads=threads)
+        return rows, spectrum, kept
 
     def forward(self, field: np.ndarray, padded_shape: tuple[int, int]) -> np.ndarray:
         w = self.threads(padded_shape)
-        spectrum, _ = self._rows_forward(field, padded_shape, w)
+        _, spectrum, _ = self._rows_forward(field, padded_shape, w)
         # Out of place: the buffer's padded rows stay zero for the next call.
         return ducc0.fft.c2c(spectrum, axes=(0,), out=np.empty_like(spectrum), nthreads=w)
 
@@ -264,53 +262,39 @@ class Ducc0PrunedFFT(PerThreadTransform):
         return self._rows_inverse(spectrum, padded_shape, shape[0], w)
 
     @staticmethod
-    def _rows_inverse(spectrum: np.ndarray, padded_shape: tuple[int, int], ny: int, threads: int) -> np.ndarray:
-        """Column pass in place on ``spectrum``, then the row transforms of its first ny rows into a fresh array."""
+    def _rows_inverse(spectrum: np.ndarray, padded_shape: tuple[int, int], ny: int, threads: int,
+                      out: np.ndarray | None = None) -> np.ndarray:
+        """Column pass in place on ``spectrum``, then the row transforms of its first ny rows.
+
+        Into ``out`` (ny, :func:`row_length`) whose columns from Lx on are zero, or a fresh such array.
+        """
         ducc0.fft.c2c(spectrum, axes=(0,), forward=False, inorm=2, out=spectrum, nthreads=threads)
-        out = np.empty((ny, padded_shape[1]), real_dtype(spectrum.dtype))
-        return ducc0.fft.c2r(spectrum[:ny], axes=(1,), lastsize=padded_shape[1], forward=False, inorm=2, out=out,
-                             nthreads=threads, allow_overwriting_input=True)
+        lx, dtype = padded_shape[1], real_dtype(spectrum.dtype)
+        if out is None:
+            out = np.empty((ny, row_length(lx, dtype)), dtype)
+            out[:, lx:] = 0.0
+        ducc0.fft.c2r(spectrum[:ny], axes=(1,), lastsize=lx, forward=False, inorm=2, out=out[:, :lx],
+                      nthreads=threads, allow_overwriting_input=True)
+        return out
 
     def product(self, field: np.ndarray, factor: np.ndarray, padded_shape: tuple[int, int]) -> np.ndarray:
         w = self.threads(padded_shape)
-        spectrum, kept = self._rows_forward(field, padded_shape, w)
+        rows, spectrum, kept = self._rows_forward(field, padded_shape, w)
         # In place: measured 20-25 % faster at 1568×2048 padded than into a second buffer (less memory traffic).
         try:
             ducc0.fft.c2c(spectrum, axes=(0,), out=spectrum, nthreads=w)
             multiply_in_halves(spectrum, factor, w)
-            return self._rows_inverse(spectrum, padded_shape, field.shape[0], w)
+            # Buffers made for this call alone: the rows buffer (its columns from Lx on zero) takes
+            # the result, which saves a third array of the pair's size (the float64 pairs of a 4096² solve).
+            return self._rows_inverse(spectrum, padded_shape, field.shape[0], w, out=None if kept else rows)
         finally:
             if kept:
                 spectrum[field.shape[0]:] = 0.0  # the padded rows, zero again for the next pair
 
 
-class CrossoverFFT:
-    """The default transform: each call goes to :class:`Ducc0PrunedFFT` or :class:`ScipyPrunedFFT` by :func:`prefers_ducc0`.
-
-    ``workers``: threads per transform for both; None (default): :func:`default_threads`.
-    """
-
-    def __init__(self, workers: int | None = None):
-        self.ducc0 = Ducc0PrunedFFT(workers)
-        self.scipy = ScipyPrunedFFT(workers)
-
-    def choice(self, padded_shape: tuple[int, int], dtype) -> RealTransform:
-        """The transform used for a pair on ``padded_shape`` in ``dtype`` (float or complex)."""
-        return self.ducc0 if prefers_ducc0(padded_shape, real_dtype(dtype)) else self.scipy
-
-    def forward(self, field: np.ndarray, padded_shape: tuple[int, int]) -> np.ndarray:
-        return self.choice(padded_shape, field.dtype).forward(field, padded_shape)
-
-    def inverse(self, spectrum: np.ndarray, padded_shape: tuple[int, int], shape: tuple[int, int]) -> np.ndarray:
-        return self.choice(padded_shape, spectrum.dtype).inverse(spectrum, padded_shape, shape)
-
-    def product(self, field: np.ndarray, factor: np.ndarray, padded_shape: tuple[int, int]) -> np.ndarray:
-        return self.choice(padded_shape, field.dtype).product(field, factor, padded_shape)
-
-
 #: The transform of every :class:`~tcontact.halfspace.convolution.DCFFTConvolution` not given
 #: one; shared, so that its per-thread buffers serve every solve of the process.
-DEFAULT_TRANSFORM = CrossoverFFT()
+DEFAULT_TRANSFORM = Ducc0PrunedFFT()
 
 
 def padded_shape(ny: int, nx: int) -> tuple[int, int]:

@@ -41,8 +41,8 @@ from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 #: padded spectrum (complex64, 16 B) and the ny × Lx inverse rows (float32, 8 B) (a quarter of
 #: that for the preconditioner's pair); a float64 u = K p (at the start, every 8 iterations, at
 #: the end) twice that: about 150 B per cell while iterating; and, kept per thread between the
-#: float32 pairs of the large grids (``ScipyPrunedFFT.product``), their padded spectrum
-#: (complex64, 16 B). Building the spectra briefly holds the table of Love coefficients by
+#: pairs (``Ducc0PrunedFFT``, up to ``transforms.BUFFER_BYTES``), the float32 layouts of K
+#: (rows and padded spectrum, 24 B) and of C⁻¹ (8 B), and below 2048² the float64 one of K (48 B). Building the spectra briefly holds the table of Love coefficients by
 #: offset (float64, ~8 B) and its transforms (~24 B); the coarse levels add a quarter and a
 #: sixteenth of the fine grid's. Measured peak RSS (Hertz 460/300, benchmarks/RESULTS.md,
 #: 2026-12-15 08:27–08:30 UTC): 398 MiB at 1024×771, 987 MiB at 2048×1541, 2794 MiB at

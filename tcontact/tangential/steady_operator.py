@@ -22,7 +22,7 @@ import numpy as np
 import scipy.fft
 
 from ..halfspace.cerruti import cerruti_influence
-from ..halfspace.transforms import CrossoverFFT, padded_shape
+from ..halfspace.transforms import Ducc0PrunedFFT, padded_shape
 
 #: Cells the preconditioner's periodic grid adds to the patch along x and y.
 PRECONDITIONER_MARGIN = 8
@@ -50,7 +50,7 @@ class SteadyRollingOperator:
         kernels = [(k1 - k0) / (shear_modulus * dx) for k1, k0 in zip(ahead, here)]
         self.diagonal = (float(kernels[0][0, 0]), float(kernels[1][0, 0]))
         self.shape, self.padded_shape = (ny, nx), (ly, lx)
-        self.fft = CrossoverFFT(workers)
+        self.fft = Ducc0PrunedFFT(workers)
         self.spectra = [self.fft.forward(k, (ly, lx)) for k in kernels]
 
     def apply(self, qx: np.ndarray, qy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -76,7 +76,7 @@ class AdhesionPreconditioner:
         oy, ox = np.arange(ly), np.arange(lx)
         x, y = np.meshgrid(np.where(2 * ox > lx, ox - lx, ox) * float(cell[0]),
                            np.where(2 * oy > ly, oy - ly, oy) * float(cell[1]))
-        self.fft = CrossoverFFT(workers)
+        self.fft = Ducc0PrunedFFT(workers)
         kxx, kyy, kxy = (self.fft.forward(k / shear_modulus, (ly, lx)).real
                          for k in cerruti_influence(x, y, *cell, poisson_ratio))
         det = kxx * kyy - kxy**2  # the symbol is real (even kernels) and positive definite
