@@ -16,7 +16,7 @@ of it is Taichi's per-argument work in Python (the template key of each ndarray 
 - ``numpy_k``: the same k-field update in numpy (what the arithmetic costs without a launch);
 - ``solver_*``: three of the normal solver's kernels as a solve launches them (``update_direction``
   with no changing argument, ``gap_mask_from_padded`` with a fresh padded product and two
-  scalars, ``rescale_and_mask`` with an int, an array and two scalars);
+  scalars, ``rescale_and_mask`` with an int, two arrays and three scalars);
 - the "fast path" column: the same launch through ``tcontact.kernels.launch.KernelLauncher``,
   bound once to the arrays that stay (for the probes every argument; for the solver kernels
   those ``projection.SolverKernels`` fixes), so that each call sets only the changing
@@ -118,8 +118,8 @@ def solver_probes(ny: int, nx: int) -> dict:
         "solver_update_direction": (lambda: pj.update_direction(fields, work, sums, True), bound.update_direction),
         "solver_gap_mask_from_padded": (lambda: pj.gap_mask_from_padded(padded, 1.0, fields, 0.0, work, sums, True),
                                         lambda: bound.gap_mask_from_padded(padded, 1.0, 0.0)),
-        "solver_rescale_and_mask": (lambda: pj.rescale_and_mask(fields, 2, correction, 0.5, 0.0, work, sums, True),
-                                    lambda: bound.rescale_and_mask(2, correction, 0.5, 0.0)),
+        "solver_rescale_and_mask": (lambda: pj.rescale_and_mask(fields, 2, correction, 1.0, correction, 0.5, 0.0, work, sums, True),
+                                    lambda: bound.rescale_and_mask(2, correction, 1.0, correction, 0.5, 0.0)),
     }
 
 

@@ -54,20 +54,19 @@ from .precision import REAL
 
 #: Slots of ``fields`` (N_FIELDS, ny, nx): pressure p [Pa] (> 0 on the contact set).
 P = 0
-#: p before the latest step [Pa] (the change Σ|p − p_old| of the stopping test).
-P_OLD = 1
 #: The undeformed gap h [m] (input; never written).
-UNDEFORMED_GAP = 2
+UNDEFORMED_GAP = 1
 #: Surface displacement u = K p [m].
-DISPLACEMENT = 3
+DISPLACEMENT = 2
 #: The deformed gap g = u + h − offset [m], shifted to zero mean on the contact set under load control.
-GAP = 4
+GAP = 3
 #: Conjugate search direction t (in the units of p, Pa).
-DIRECTION = 5
-#: Response of the direction r = K t [m].
-K_DIRECTION = 6
-#: Number of slots: the first axis of ``fields``.
-N_FIELDS = 7
+DIRECTION = 4
+#: Number of slots: the first axis of ``fields``. Neither the previous pressure nor r = K t is
+#: stored: ``rescale_and_mask`` recomputes the stepped pressure from p, t and g (which the step
+#: leaves as they were) and reads K t from its padded product, two fields fewer to write and
+#: 16 B per cell less memory.
+N_FIELDS = 5
 
 #: Columns of the scalars row, the last row of ``sums`` (shape (ny + 1, N_SCALARS)): the
 #: solver's scalars, reduced from the rows' partial sums and used inside the kernels that
@@ -314,15 +313,14 @@ def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, t_copy: ANY,
 
 @ti.func
 def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), sums: ti.template(), iy):
-    """Row iy: K_DIRECTION r = scale · padded (cropped); over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
+    """Row iy, r = K t = scale · padded (cropped), over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     s2 = ti.cast(0.0, REAL)
     s3 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
-        rk = scale * padded[iy, ix]
-        fields[K_DIRECTION, iy, ix] = rk
         if fields[P, iy, ix] > 0.0:
+            rk = scale * padded[iy, ix]
             tk = fields[DIRECTION, iy, ix]
             s0 += rk
             s1 += rk * tk
@@ -354,28 +352,42 @@ def step_length(sums: ti.template()):
 
 
 @ti.func
-def update_pressure_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.template(), iy):
-    """Row iy of the step, projection and re-entry (see ``step_and_project``); sums[iy]: [0] Σ p, [1] overlaps, [2] |c_new|, [3] clipped."""
+def stepped_pressure(pk: REAL, tk: REAL, gk: REAL, tau: REAL) -> REAL:
+    """One point's pressure after the step, projection and re-entry (see ``step_and_project``).
+
+    ``step_and_project`` and ``rescale_and_mask`` both evaluate it on the same p, t, g and τ,
+    so the pressure the step's sums describe is the one the rescale stores.
+    """
+    new = ti.cast(0.0, REAL)
+    if pk > 0.0:
+        new = pk - tau * tk
+        if new <= 0.0:
+            new = 0.0
+    elif gk < 0.0:
+        new = -tau * gk
+    return new
+
+
+@ti.func
+def step_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.template(), iy):
+    """Row iy of the step (see ``step_and_project``): δ, and sums[iy]: [0] Σ p_new, [1] overlaps, [2] |c_new|, [3] clipped."""
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     s2 = ti.cast(0.0, REAL)
     s3 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
         pk = fields[P, iy, ix]
-        fields[P_OLD, iy, ix] = pk
-        new = ti.cast(0.0, REAL)
+        tk = fields[DIRECTION, iy, ix]
+        gk = fields[GAP, iy, ix]
+        new = stepped_pressure(pk, tk, gk, tau)
         d = ti.cast(0.0, REAL)
         if pk > 0.0:
-            new = pk - tau * fields[DIRECTION, iy, ix]
             if new <= 0.0:
-                d = -new
-                new = 0.0
+                d = tau * tk - pk  # clipped: new = 0 departs from p − τ t by −(p − τ t)
                 s3 += 1.0
-        elif fields[GAP, iy, ix] < 0.0:
-            new = -tau * fields[GAP, iy, ix]
-            d = new
+        elif gk < 0.0:
+            d = new  # re-entered where p = 0 (and t = 0)
             s1 += 1.0
-        fields[P, iy, ix] = new
         delta[iy, ix] = d
         s0 += new
         if new > 0.0:
@@ -387,20 +399,26 @@ def update_pressure_row(fields: ti.template(), tau: REAL, delta: ti.template(), 
 
 
 @ti.func
-def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, correction: ti.template(),
-                weight: REAL, offset: REAL, sums: ti.template(), iy):
-    """Row iy of ``rescale_and_mask``'s first pass; sums[iy]: [0] Σ|p − p_old|, [1] Σ p, [2] Σ_c g, [3] |c| (0, 0 with move_u = 0)."""
+def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, k_direction: ti.template(),
+                k_scale: REAL, correction: ti.template(), weight: REAL, offset: REAL, sums: ti.template(), iy):
+    """Row iy of ``rescale_and_mask``'s first pass; sums[iy]: [0] Σ|p − p_old|, [1] Σ p, [2] Σ_c g, [3] |c| (0, 0 with move_u = 0).
+
+    p_old is the pressure the row holds on entry; the stepped pressure is recomputed from it
+    and the row's t and g (``stepped_pressure``) before g is overwritten.
+    """
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     s2 = ti.cast(0.0, REAL)
     s3 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
-        pk = fields[P, iy, ix] * scale
+        old = fields[P, iy, ix]
+        pk = stepped_pressure(old, fields[DIRECTION, iy, ix], fields[GAP, iy, ix], tau) * scale
         fields[P, iy, ix] = pk
-        s0 += ti.abs(pk - fields[P_OLD, iy, ix])
+        s0 += ti.abs(pk - old)
         s1 += pk
         if move_u > 0:
-            uk = fields[DISPLACEMENT, iy, ix] - tau * fields[K_DIRECTION, iy, ix]
+            rk = k_scale * k_direction[iy, ix]
+            uk = fields[DISPLACEMENT, iy, ix] - tau * rk
             if move_u == 2:
                 uk += weight * correction[iy, ix]
             uk *= scale
@@ -429,7 +447,7 @@ def change_and_shift(sums: ti.template(), move_u: ti.i32):
 
 @ti.func
 def step_counts(sums: ti.template()):
-    """SUM_P, N_OVERLAP, N_ACTIVE, N_CLIPPED from the rows of ``update_pressure_row``; CONJUGATE = (no overlap); SCALE."""
+    """SUM_P, N_OVERLAP, N_ACTIVE, N_CLIPPED from the rows of ``step_row``; CONJUGATE = (no overlap); SCALE."""
     ny = sums.shape[0] - 1
     add_rows(sums, 4)
     for j in ti.static(range(4)):
@@ -444,14 +462,15 @@ def step_counts(sums: ti.template()):
 
 @ti.kernel
 def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums: SUMS, serial: ti.template()):
-    """r = K t from the padded product, the step length τ, then step, projection and re-entry of p, in one launch.
+    """The step length τ from r = K t (the padded product), then the step, projection and re-entry of p, in one launch.
 
-    K_DIRECTION r = scale · padded (cropped); DENOMINATOR and TAU (``step_length``); if the
-    denominator is > 0 (else nothing more is written): P_OLD = p; on the contact set
-    p = max(p − τ t, 0); where p was 0 and the gap is negative (overlap), p = −τ g re-enters
-    the set. ``delta`` = p − (p_old − τ t), the departure from the plain step (nonzero only
-    where a point was clipped or re-entered; t is 0 off the set). Scalars SUM_P, N_OVERLAP,
-    N_ACTIVE, N_CLIPPED, CONJUGATE and SCALE, the factor of the rescale (``step_counts``).
+    r = scale · padded (cropped); DENOMINATOR and TAU (``step_length``); if the denominator is
+    > 0 (else nothing more is written) the stepped pressure (``stepped_pressure``): on the
+    contact set p_new = max(p − τ t, 0); where p is 0 and the gap is negative (overlap),
+    p_new = −τ g re-enters the set. The fields are not written: ``rescale_and_mask`` stores
+    p_new, scaled. ``delta`` = p_new − (p − τ t), the departure from the plain step (nonzero
+    only where a point was clipped or re-entered; t is 0 off the set). Scalars SUM_P (Σ p_new),
+    N_OVERLAP, N_ACTIVE, N_CLIPPED, CONJUGATE and SCALE, the factor of the rescale (``step_counts``).
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
@@ -463,7 +482,7 @@ def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums:
     for iy in range(fields.shape[1]):
         ny = sums.shape[0] - 1
         if sums[ny, DENOMINATOR] > 0.0:
-            update_pressure_row(fields, sums[ny, TAU], delta, sums, iy)
+            step_row(fields, sums[ny, TAU], delta, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
         if sums[sums.shape[0] - 1, DENOMINATOR] > 0.0:
@@ -472,24 +491,28 @@ def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums:
 
 @ti.kernel
 def rescale_and_mask(
-    fields: FIELDS, move_u: ti.i32, correction: ANY, weight: REAL, offset: REAL, out: ANY, sums: SUMS,
-    serial: ti.template(),
+    fields: FIELDS, move_u: ti.i32, k_direction: ANY, k_scale: REAL, correction: ANY, weight: REAL, offset: REAL,
+    out: ANY, sums: SUMS, serial: ti.template(),
 ):
-    """p *= SCALE (the scalar); scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and g, shifted and masked.
+    """p = SCALE · p_new, the step's pressure; scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and g, shifted and masked.
 
-    move_u = 1: u = scale·(u − τ r), the displacement of p = scale·(p − τ t) (r = K t, slot
-    K_DIRECTION, τ the scalar TAU); move_u = 2: u = scale·(u − τ r + weight · correction), where
-    ``correction`` (ny', nx' >= (ny, nx), e.g. a padded product) holds K δ / weight for the
-    departure δ of the clipped and re-entered points (see ``step_and_project``). Either saves
-    the transform pair of u = K p. With move_u > 0 then, as ``gap_mask_from_padded`` does:
-    g = u + h − offset, the scalars N_CONTACT, RAW_SUM_G and SHIFT over the new contact set,
-    g −= SHIFT, ``out`` = g masked to the contact set, GAP_NORM, SUM_G. With move_u = 0
-    neither u, g, ``out`` nor ``correction`` is touched and those scalars keep their values.
+    p_new is ``stepped_pressure`` of the fields' p (= p_old), t and g with τ the scalar TAU,
+    as ``step_and_project`` (whose sums gave SCALE) computed it. move_u = 1: u = scale·(u − τ r),
+    the displacement of p = scale·(p − τ t), with r = K t = ``k_scale`` · ``k_direction``
+    (cropped: the padded product ``step_and_project`` read); move_u = 2:
+    u = scale·(u − τ r + weight · correction), where ``correction`` (ny', nx' >= (ny, nx), e.g.
+    a padded product) holds K δ / weight for the departure δ of the clipped and re-entered
+    points (see ``step_and_project``). Either saves the transform pair of u = K p. With
+    move_u > 0 then, as ``gap_mask_from_padded`` does: g = u + h − offset, the scalars
+    N_CONTACT, RAW_SUM_G and SHIFT over the new contact set, g −= SHIFT, ``out`` = g masked to
+    the contact set, GAP_NORM, SUM_G. With move_u = 0 neither u, g, ``out``, ``k_direction``
+    nor ``correction`` is touched and those scalars keep their values.
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
         ny = sums.shape[0] - 1
-        rescale_row(fields, sums[ny, SCALE], sums[ny, TAU], move_u, correction, weight, offset, sums, iy)
+        rescale_row(fields, sums[ny, SCALE], sums[ny, TAU], move_u, k_direction, k_scale, correction, weight, offset,
+                    sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
         change_and_shift(sums, move_u)
@@ -529,7 +552,7 @@ class SolverKernels:
     - ``gap_mask_from_padded(padded, scale, offset)``;
     - ``update_direction()``; ``direction_from_padded(padded, scale)``;
     - ``step_and_project(padded, scale)``;
-    - ``rescale_and_mask(move_u, correction, weight, offset)``.
+    - ``rescale_and_mask(move_u, k_direction, k_scale, correction, weight, offset)``.
 
     ``padded`` and ``correction`` must cover the (ny, nx) grid (as for an ordinary call).
     """

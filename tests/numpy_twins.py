@@ -41,7 +41,7 @@ def step_dots_from_padded(padded, scale, t, g, p):
 
 
 def update_pressure(p, g, t, tau):
-    """New p, p_old, the departure δ = new − (p − τ t on the contact set, 0 off it), and the sums."""
+    """New p, the departure δ = new − (p − τ t on the contact set, 0 off it), and the sums."""
     c = p > 0
     step = p - tau * t
     new = np.where(c, np.maximum(step, 0.0), 0.0)
@@ -49,13 +49,13 @@ def update_pressure(p, g, t, tau):
     new = np.where(overlap, -tau * g, new)
     clipped = c & (step <= 0)
     delta = new - np.where(c, step, 0.0)
-    return new, p.copy(), delta, np.array([new.sum(), overlap.sum(), (new > 0).sum(), clipped.sum()])
+    return new, delta, np.array([new.sum(), overlap.sum(), (new > 0).sum(), clipped.sum()])
 
 
-def rescale_and_change(p, p_old, scale, u, r, tau, move_u, correction, weight, h, offset):
-    """New p, u, g (None where not moved) and the four row sums added up."""
-    q = p * scale
-    sums = [np.abs(q - p_old).sum(), q.sum(), 0.0, 0.0]
+def rescale_and_change(p, g, t, scale, u, r, tau, move_u, correction, weight, h, offset):
+    """New p = scale · (p stepped by τ t, projected, re-entered), u, g (None where not moved) and the four row sums."""
+    q = update_pressure(p, g, t, tau)[0] * scale
+    sums = [np.abs(q - p).sum(), q.sum(), 0.0, 0.0]
     g = None
     if move_u:
         u = u - tau * r
@@ -95,24 +95,24 @@ def preconditioned_direction(padded, scale, p, g, t, n_contact, sum_g, g_old, co
 
 
 def step_and_project(padded, scale, p, g, t, n_contact, load_control, load=0.0, cell_area=1.0):
-    """r, then (None where no step) new p, p_old, δ, and the scalars of the step."""
+    """r, then (None where no step) new p, δ, and the scalars of the step."""
     r, (sum_r, sum_rt, sum_t, sum_gt) = step_dots_from_padded(padded, scale, t, g, p)
     denominator = sum_rt - (sum_r / n_contact) * sum_t if load_control else sum_rt
     tau = sum_gt / denominator if denominator > 0 else 0.0
     scalars = {"DENOMINATOR": denominator, "TAU": tau}
     if not denominator > 0:
-        return r, None, None, None, scalars
-    new, old, delta, sums = update_pressure(p, g, t, tau)
+        return r, None, None, scalars
+    new, delta, sums = update_pressure(p, g, t, tau)
     scalars.update(zip(("SUM_P", "N_OVERLAP", "N_ACTIVE", "N_CLIPPED"), sums))
     scalars["CONJUGATE"] = float(sums[1] == 0)
     sum_p = sums[0]
     scalars["SCALE"] = load / (sum_p * cell_area) if load_control and sum_p > 0 else 1.0
-    return r, new, old, delta, scalars
+    return r, new, delta, scalars
 
 
-def rescale_and_mask(p, p_old, scale, u, r, tau, move_u, correction, weight, h, offset, load_control):
-    """New p; with move_u also u, the shifted g and its masked copy (else None); the scalars."""
-    q, u, g, sums = rescale_and_change(p, p_old, scale, u, r, tau, move_u, correction, weight, h, offset)
+def rescale_and_mask(p, g, t, scale, u, r, tau, move_u, correction, weight, h, offset, load_control):
+    """New p (stepped, then scaled); with move_u also u, the shifted g and its masked copy (else None); the scalars."""
+    q, u, g, sums = rescale_and_change(p, g, t, scale, u, r, tau, move_u, correction, weight, h, offset)
     scalars = {"CHANGE": sums[0], "TOTAL": sums[1]}
     if not move_u:
         return q, None, None, None, scalars

@@ -18,8 +18,8 @@ from tcontact.halfspace.transforms import padded_shape
 SHAPES = [(5, 7), (8, 8), (1, 13)]
 #: The fields of the fixture by the stacked slot they go into.
 SLOT = {
-    "p": projection.P, "p_old": projection.P_OLD, "h": projection.UNDEFORMED_GAP, "u": projection.DISPLACEMENT,
-    "g": projection.GAP, "t": projection.DIRECTION, "r": projection.K_DIRECTION,
+    "p": projection.P, "h": projection.UNDEFORMED_GAP, "u": projection.DISPLACEMENT, "g": projection.GAP,
+    "t": projection.DIRECTION,
 }
 
 
@@ -33,8 +33,7 @@ def fields(request, taichi_cpu):
         "p": np.where(rng.random(shape) < 0.5, rng.random(shape), 0.0),
         "g": rng.normal(size=shape),
         "t": rng.normal(size=shape),
-        "r": rng.normal(size=shape),
-        "p_old": rng.random(shape),
+        "r": rng.normal(size=shape),  # a response K t, read from a padded product (no slot)
     }
 
 
@@ -226,21 +225,23 @@ def test_step_and_project(fields, load_control, serial):
     inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "LOAD": 2.5, "CELL_AREA": 0.5}
     sums = sums_for(f["p"].shape, **inputs)
     projection.step_and_project(padded, 0.5, stack, delta, sums, serial)
-    r_ref, new, old, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"], f["t"], n_contact,
-                                                                 load_control, 2.5, 0.5)
+    _, new, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"], f["t"], n_contact,
+                                                       load_control, 2.5, 0.5)
     assert new is not None and scalars["TAU"] > 0  # the step was taken
-    np.testing.assert_allclose(stack[projection.K_DIRECTION], r_ref, rtol=1e-15)
-    np.testing.assert_allclose(stack[projection.P], new, rtol=1e-12, atol=1e-14)
-    np.testing.assert_array_equal(stack[projection.P_OLD], old)
     np.testing.assert_allclose(delta, delta_ref, rtol=1e-12, atol=1e-14)
     assert np.count_nonzero(delta) == scalars["N_OVERLAP"] + scalars["N_CLIPPED"]  # only those points depart
     check_scalars(sums, scalars, inputs, rtol=1e-12)
+    check_untouched(stack, f, read={"p", "g", "t"}, written=set())  # the rescale stores the new p
+    # The rescale that follows stores the stepped pressure the step's sums describe.
+    out = np.full(f["p"].shape, np.nan)
+    projection.rescale_and_mask(stack, 0, padded, 0.5, delta, 0.0, 0.0, out, sums, serial)
+    np.testing.assert_allclose(stack[projection.P], new * sums[-1, projection.SCALE], rtol=1e-12, atol=1e-14)
     assert (stack[projection.P] >= 0).all()
-    check_untouched(stack, f, read={"g", "t"}, written={"p", "p_old", "r"})
+    np.testing.assert_allclose(stack[projection.P].sum(), scalars["SUM_P"] * sums[-1, projection.SCALE], rtol=1e-12)
 
 
 def test_step_and_project_without_descent_leaves_p(fields, serial):
-    """A direction with t·Kt <= 0 (here K t = −t) gives no step: p, p_old and δ are not written."""
+    """A direction with t·Kt <= 0 (here K t = −t) gives no step: δ is not written."""
     f = fields
     padded = padded_of(-f["t"], 3)
     stack = stacked(f, "p", "g", "t")
@@ -251,21 +252,23 @@ def test_step_and_project_without_descent_leaves_p(fields, serial):
     assert sums[-1, projection.DENOMINATOR] <= 0.0
     check_scalars(sums, {"DENOMINATOR": sums[-1, projection.DENOMINATOR], "TAU": 0.0}, inputs)
     assert np.isnan(delta).all()
-    check_untouched(stack, f, read={"p", "g", "t"}, written={"r"})
+    check_untouched(stack, f, read={"p", "g", "t"}, written=set())
 
 
 @pytest.mark.parametrize("move_u", [0, 1, 2])
 def test_rescale_and_mask(fields, move_u, serial):
     f = fields
-    read = {"p_old", "u", "r", "h"} if move_u else {"p_old"}  # with move_u = 0 only p and p_old are read
+    read = {"t", "g", "u", "h"} if move_u else {"t", "g"}  # with move_u = 0 only p, t and g are read
     stack = stacked(f, "p", *read)
+    k_direction = padded_of(f["r"] / 2.0, 2, np.float32, seed=7)
     correction = padded_of(f["t"], 3, np.float32)
     out = np.full(f["p"].shape, np.nan)
     inputs = {"TAU": 0.3, "LOAD_CONTROL": 1.0, "SCALE": 1.5}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.rescale_and_mask(stack, move_u, correction, 0.5, 0.25, out, sums, serial)
+    projection.rescale_and_mask(stack, move_u, k_direction, 2.0, correction, 0.5, 0.25, out, sums, serial)
+    r = 2.0 * k_direction[:, : f["p"].shape[1]].astype(np.float64)
     q, u_ref, g_ref, out_ref, scalars = twin.rescale_and_mask(
-        f["p"], f["p_old"], 1.5, f["u"], f["r"], 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25, 1.0
+        f["p"], f["g"], f["t"], 1.5, f["u"], r, 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25, 1.0
     )
     np.testing.assert_allclose(stack[projection.P], q, atol=1e-15)
     check_scalars(sums, scalars, inputs)
@@ -275,4 +278,4 @@ def test_rescale_and_mask(fields, move_u, serial):
         np.testing.assert_allclose(out, out_ref, rtol=1e-14, atol=1e-14)
     else:
         assert np.isnan(out).all()
-    check_untouched(stack, f, read=read - {"u"}, written={"p", "u", "g"} if move_u else {"p"})
+    check_untouched(stack, f, read=read - {"u", "g"} if move_u else read, written={"p", "u", "g"} if move_u else {"p"})

@@ -68,7 +68,8 @@ def kernel_sequence(rng, fields):
             padded32[:, :NX] = 4.0 * fields[projection.DIRECTION] + 0.1 * padded32[:, :NX]
             yield "step_and_project", (padded32, 0.25)
         elif kind == 3:
-            yield "rescale_and_mask", (2 if k > 5 else 1, padded32, 0.3, 0.05)
+            k_direction = rng.standard_normal((NY, LX)).astype(np.float32)
+            yield "rescale_and_mask", (2 if k > 5 else 1, k_direction, 0.25, padded32, 0.3, 0.05)
         else:
             yield "update_direction", ()
 
@@ -277,9 +278,9 @@ def test_bad_bindings_are_refused_with_the_argument_named(taichi_cpu, fast_path)
     with pytest.raises(ValueError, match="'padded' must be C-contiguous"):
         kernels.gap_mask_from_padded(np.zeros((NY, 2 * LX))[:, ::2], 1.0, 0.0)
     with pytest.raises(ValueError, match="'correction' must be a numpy ndarray"):
-        kernels.rescale_and_mask(1, None, 0.0, 0.0)
+        kernels.rescale_and_mask(1, work, 1.0, None, 0.0, 0.0)
     with pytest.raises(TypeError, match="'move_u' must be an integer"):
-        kernels.rescale_and_mask(1.0, work, 0.0, 0.0)
+        kernels.rescale_and_mask(1.0, work, 1.0, work, 0.0, 0.0)
     with pytest.raises(TypeError, match="takes 3 free argument"):
         kernels.gap_mask_from_padded(good, 1.0)
     assert kernels.gap_mask_from_padded.fast is fast_path

@@ -34,7 +34,7 @@ from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 
 #: Limits of one grid. Memory per fine cell (n = nx·ny cells, padded to Ly·Lx ≈ 4n points, the
 #: half spectrum Ly·(Lx/2 + 1) ≈ 2n; the preconditioner's circulant grid My·Mx ≈ n points):
-#: the solver's float64 fields h, p, p_old, g, t, u, r (56 B) and its float32 search buffer
+#: the solver's float64 fields h, p, g, t, u (40 B) and its float32 search buffer
 #: (4 B); the kernel spectrum (float64, 16 B, cached per grid) with its float32 copy (8 B), the
 #: circulant's eigenvalues (float64, 4 B, cached) and their float32 inverse (2 B); while a
 #: float32 search transform on the padded grid runs, its row spectra (complex64, 8 B), the

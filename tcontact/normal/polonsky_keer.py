@@ -114,12 +114,10 @@ class ConstrainedCG:
         #: below are C-contiguous (ny, nx) views of it.
         self.fields = np.zeros((projection.N_FIELDS, *shape))
         self.p = self.fields[projection.P]
-        self.p_old = self.fields[projection.P_OLD]
         self.h = self.fields[projection.UNDEFORMED_GAP]
         self.u = self.fields[projection.DISPLACEMENT]
         self.g = self.fields[projection.GAP]
         self.t = self.fields[projection.DIRECTION]
-        self.r = self.fields[projection.K_DIRECTION]
         self.h[...] = h
         self.p[...] = initial_pressure(h, cell_area, e_star, load, approach, p_init)
         # The one input buffer of the search transforms, in their precision: the masked gap,
@@ -177,11 +175,16 @@ class ConstrainedCG:
         else:
             self.kernels.update_direction()
 
-    def _rescale(self) -> tuple[float, float] | None:
-        """Rescale p to the load, move u and g; return (force error, change) or None if the force vanished."""
+    def _rescale(self, k_direction: np.ndarray) -> tuple[float, float] | None:
+        """Store the stepped p rescaled to the load, move u and g; return (force error, change) or None if the force vanished.
+
+        ``k_direction``: the padded product K t of this step (``padded_product``, unscaled).
+        """
         sum_p, n_overlap, n_active, n_clipped = self.scalars[projection.SUM_P:projection.N_CLIPPED + 1].tolist()
         force = sum_p * self.cell_area
         if force <= 0.0:
+            # The stepped pressure stored as it is (SCALE is 1 where Σ p <= 0), u and g left alone.
+            self.kernels.rescale_and_mask(0, k_direction, self.conv.scale, self.work, 0.0, self.offset)
             return None
         force_error = (force - self.load) / self.load if self.load_control else 0.0
         # p = scale·(p − τ t + δ) with δ nonzero only where a point was clipped or re-entered,
@@ -195,7 +198,7 @@ class ConstrainedCG:
             move_u = 1
             if n_overlap + n_clipped > 0.0:
                 move_u, correction, weight = 2, self.conv.padded_product(self.work), self.conv.scale
-        self.kernels.rescale_and_mask(move_u, correction, weight, self.offset)
+        self.kernels.rescale_and_mask(move_u, k_direction, self.conv.scale, correction, weight, self.offset)
         change, total = self.scalars[projection.CHANGE:projection.TOTAL + 1].tolist()
         self.gap_current = move_u > 0
         self.active_history.append(int(n_active))
@@ -207,14 +210,14 @@ class ConstrainedCG:
         if not self._gap_on_contact():
             return True
         self._direction()
-        padded = self.conv.padded_product(self.work)
-        self.kernels.step_and_project(padded, self.conv.scale)
+        k_direction = self.conv.padded_product(self.work)
+        self.kernels.step_and_project(k_direction, self.conv.scale)
         if not self.scalars[projection.DENOMINATOR] > 0.0:
-            # t vanished on the contact set: the iterate is stationary (the kernel left p as it was).
+            # t vanished on the contact set: the iterate is stationary (p is as it was).
             self.converged = bool(self.scalars[projection.G_NORM] <= 0.0)
             self.residual = 0.0 if self.converged else self.residual
             return True
-        updated = self._rescale()
+        updated = self._rescale(k_direction)
         if updated is None:
             return True
         force_error, self.residual = updated
