@@ -58,7 +58,9 @@ P = 0
 UNDEFORMED_GAP = 1
 #: Surface displacement u = K p [m].
 DISPLACEMENT = 2
-#: The deformed gap g = u + h − offset [m], shifted to zero mean on the contact set under load control.
+#: The deformed gap u + h − offset [m] before its shift: every kernel reads g = this − SHIFT (the
+#: scalar; zero mean on the contact set under load control, SHIFT = 0 otherwise), so the shift
+#: is never written back (one pass writes a field less).
 GAP = 3
 #: Conjugate search direction t (in the units of p, Pa).
 DIRECTION = 4
@@ -170,13 +172,12 @@ def gap_shift(sums: ti.template(), first: ti.template()):
 
 @ti.func
 def mask_row(fields: ti.template(), out: ti.template(), sums: ti.template(), iy):
-    """Row iy: GAP g −= SHIFT; out = g on the contact set, 0 elsewhere; sums[iy]: [0] Σ_c g², [1] Σ_c g."""
+    """Row iy, g = GAP − SHIFT: out = g on the contact set, 0 elsewhere; sums[iy]: [0] Σ_c g², [1] Σ_c g."""
     shift = sums[sums.shape[0] - 1, SHIFT]
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
         gk = fields[GAP, iy, ix] - shift
-        fields[GAP, iy, ix] = gk
         v = ti.cast(0.0, REAL)
         if fields[P, iy, ix] > 0.0:
             s0 += gk * gk
@@ -199,12 +200,12 @@ def mask_norms(sums: ti.template()):
 @ti.kernel
 def gap_mask_from_padded(padded: ANY, scale: REAL, fields: FIELDS, offset: REAL, out: ANY, sums: SUMS,
                          serial: ti.template()):
-    """u = K p and g = u + h − offset from the padded product, then g −= SHIFT and its masked copy ``out``.
+    """u = K p and the gap u + h − offset from the padded product, its SHIFT, and the shifted gap's masked copy ``out``.
 
-    DISPLACEMENT u = scale · padded (cropped), GAP g = u + h − offset; scalars N_CONTACT,
-    RAW_SUM_G, SHIFT (the contact-set mean of g under load control, else 0); then g −= SHIFT
-    everywhere, ``out`` = g on the contact set and 0 elsewhere (the preconditioner's input),
-    scalars GAP_NORM, SUM_G.
+    DISPLACEMENT u = scale · padded (cropped), GAP = u + h − offset; scalars N_CONTACT,
+    RAW_SUM_G, SHIFT (the contact-set mean of the gap under load control, else 0); then, with
+    g = GAP − SHIFT, ``out`` = g on the contact set and 0 elsewhere (the preconditioner's
+    input), scalars GAP_NORM, SUM_G.
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
@@ -245,10 +246,11 @@ def update_direction(fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.templat
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
         beta = sums[sums.shape[0] - 1, BETA]
+        shift = sums[sums.shape[0] - 1, SHIFT]
         for ix in range(fields.shape[2]):
             tk = ti.cast(0.0, REAL)
             if fields[P, iy, ix] > 0.0:
-                tk = fields[GAP, iy, ix] + beta * fields[DIRECTION, iy, ix]
+                tk = (fields[GAP, iy, ix] - shift) + beta * fields[DIRECTION, iy, ix]
             fields[DIRECTION, iy, ix] = tk
             t_copy[iy, ix] = tk
 
@@ -256,13 +258,14 @@ def update_direction(fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.templat
 @ti.func
 def z_sums_row(padded: ti.template(), scale: REAL, fields: ti.template(), sums: ti.template(), iy):
     """Row iy, z = scale · padded (cropped), over the contact set: sums[iy]: [0] Σ z, [1] Σ z·g."""
+    shift = sums[sums.shape[0] - 1, SHIFT]
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
         if fields[P, iy, ix] > 0.0:
             zk = scale * padded[iy, ix]
             s0 += zk
-            s1 += zk * fields[GAP, iy, ix]
+            s1 += zk * (fields[GAP, iy, ix] - shift)
     sums[iy, 0] = s0
     sums[iy, 1] = s1
 
@@ -314,6 +317,7 @@ def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, t_copy: ANY,
 @ti.func
 def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), sums: ti.template(), iy):
     """Row iy, r = K t = scale · padded (cropped), over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
+    shift = sums[sums.shape[0] - 1, SHIFT]
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     s2 = ti.cast(0.0, REAL)
@@ -325,7 +329,7 @@ def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), sum
             s0 += rk
             s1 += rk * tk
             s2 += tk
-            s3 += fields[GAP, iy, ix] * tk
+            s3 += (fields[GAP, iy, ix] - shift) * tk
     sums[iy, 0] = s0
     sums[iy, 1] = s1
     sums[iy, 2] = s2
@@ -371,6 +375,7 @@ def stepped_pressure(pk: REAL, tk: REAL, gk: REAL, tau: REAL) -> REAL:
 @ti.func
 def step_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.template(), iy):
     """Row iy of the step (see ``step_and_project``): δ, and sums[iy]: [0] Σ p_new, [1] overlaps, [2] |c_new|, [3] clipped."""
+    shift = sums[sums.shape[0] - 1, SHIFT]
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     s2 = ti.cast(0.0, REAL)
@@ -378,7 +383,7 @@ def step_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.te
     for ix in range(fields.shape[2]):
         pk = fields[P, iy, ix]
         tk = fields[DIRECTION, iy, ix]
-        gk = fields[GAP, iy, ix]
+        gk = fields[GAP, iy, ix] - shift
         new = stepped_pressure(pk, tk, gk, tau)
         d = ti.cast(0.0, REAL)
         if pk > 0.0:
@@ -404,15 +409,17 @@ def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, k
     """Row iy of ``rescale_and_mask``'s first pass; sums[iy]: [0] Σ|p − p_old|, [1] Σ p, [2] Σ_c g, [3] |c| (0, 0 with move_u = 0).
 
     p_old is the pressure the row holds on entry; the stepped pressure is recomputed from it
-    and the row's t and g (``stepped_pressure``) before g is overwritten.
+    and the row's t and g = GAP − SHIFT (``stepped_pressure``) before GAP is overwritten (unshifted:
+    the SHIFT of the new gap follows this pass).
     """
+    shift = sums[sums.shape[0] - 1, SHIFT]
     s0 = ti.cast(0.0, REAL)
     s1 = ti.cast(0.0, REAL)
     s2 = ti.cast(0.0, REAL)
     s3 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
         old = fields[P, iy, ix]
-        pk = stepped_pressure(old, fields[DIRECTION, iy, ix], fields[GAP, iy, ix], tau) * scale
+        pk = stepped_pressure(old, fields[DIRECTION, iy, ix], fields[GAP, iy, ix] - shift, tau) * scale
         fields[P, iy, ix] = pk
         s0 += ti.abs(pk - old)
         s1 += pk
@@ -494,7 +501,7 @@ def rescale_and_mask(
     fields: FIELDS, move_u: ti.i32, k_direction: ANY, k_scale: REAL, correction: ANY, weight: REAL, offset: REAL,
     out: ANY, sums: SUMS, serial: ti.template(),
 ):
-    """p = SCALE · p_new, the step's pressure; scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and g, shifted and masked.
+    """p = SCALE · p_new, the step's pressure; scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and gap, its shift and masked copy.
 
     p_new is ``stepped_pressure`` of the fields' p (= p_old), t and g with τ the scalar TAU,
     as ``step_and_project`` (whose sums gave SCALE) computed it. move_u = 1: u = scale·(u − τ r),
@@ -503,8 +510,8 @@ def rescale_and_mask(
     u = scale·(u − τ r + weight · correction), where ``correction`` (ny', nx' >= (ny, nx), e.g.
     a padded product) holds K δ / weight for the departure δ of the clipped and re-entered
     points (see ``step_and_project``). Either saves the transform pair of u = K p. With
-    move_u > 0 then, as ``gap_mask_from_padded`` does: g = u + h − offset, the scalars
-    N_CONTACT, RAW_SUM_G and SHIFT over the new contact set, g −= SHIFT, ``out`` = g masked to
+    move_u > 0 then, as ``gap_mask_from_padded`` does: GAP = u + h − offset, the scalars
+    N_CONTACT, RAW_SUM_G and SHIFT over the new contact set, ``out`` = GAP − SHIFT masked to
     the contact set, GAP_NORM, SUM_G. With move_u = 0 neither u, g, ``out``, ``k_direction``
     nor ``correction`` is touched and those scalars keep their values.
     """

@@ -37,6 +37,10 @@ def fields(request, taichi_cpu):
     }
 
 
+#: The SHIFT scalar the solver kernels subtract from the stored (unshifted) gap, in the tests that read it.
+SHIFT = 0.05
+
+
 @pytest.fixture(params=[False, True], ids=["parallel", "serial"])
 def serial(request):
     return request.param
@@ -171,7 +175,8 @@ def test_gap_mask_from_padded(fields, dtype, load_control, serial):
         padded.astype(np.float64), 1.5, f["h"], f["p"], 0.25, load_control)
     assert (scalars["SHIFT"] != 0.0) == bool(load_control)  # the shift is applied only under load control
     np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-15, atol=1e-15)
-    np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-14, atol=1e-15)
+    # GAP holds the gap unshifted; the kernels read GAP − SHIFT.
+    np.testing.assert_allclose(stack[projection.GAP] - scalars["SHIFT"], g_ref, rtol=1e-14, atol=1e-15)
     np.testing.assert_allclose(out, out_ref, rtol=np.finfo(dtype).eps, atol=1e-15)
     check_scalars(sums, scalars, inputs)
     check_untouched(stack, f, read={"h", "p"}, written={"u", "g"})
@@ -183,11 +188,11 @@ def test_update_direction(fields, dtype, conjugate, serial):
     f = fields
     stack = stacked(f, "g", "p", "t")
     copy = np.full(f["t"].shape, np.nan, dtype=dtype)
-    inputs = {"GAP_NORM": 2.1, "G_OLD": 3.0, "CONJUGATE": conjugate}
+    inputs = {"GAP_NORM": 2.1, "G_OLD": 3.0, "CONJUGATE": conjugate, "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
     projection.update_direction(stack, copy, sums, serial)
     scalars = twin.conjugate_beta(2.1, 3.0, conjugate)
-    ref = twin.update_direction(f["g"], f["p"], f["t"], scalars["BETA"])
+    ref = twin.update_direction(f["g"] - SHIFT, f["p"], f["t"], scalars["BETA"])
     np.testing.assert_allclose(stack[projection.DIRECTION], ref, atol=1e-15)
     np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
     check_scalars(sums, scalars, inputs)
@@ -202,11 +207,12 @@ def test_direction_from_padded(fields, dtype, load_control, conjugate, serial):
     stack = stacked(f, "p", "g", "t")
     copy = np.full(f["t"].shape, np.nan, dtype=dtype)
     n_contact = float(np.count_nonzero(f["p"] > 0))
-    inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "SUM_G": 0.3, "G_OLD": 3.0, "CONJUGATE": conjugate}
+    inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "SUM_G": 0.3, "G_OLD": 3.0, "CONJUGATE": conjugate,
+              "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
     projection.direction_from_padded(padded, 2.0, stack, copy, sums, serial)
     ref, scalars = twin.preconditioned_direction(
-        padded.astype(np.float64), 2.0, f["p"], f["g"], f["t"], n_contact, 0.3, 3.0, conjugate, load_control)
+        padded.astype(np.float64), 2.0, f["p"], f["g"] - SHIFT, f["t"], n_contact, 0.3, 3.0, conjugate, load_control)
     np.testing.assert_allclose(stack[projection.DIRECTION], ref, rtol=1e-13, atol=1e-14)
     np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=1e-14)
     check_scalars(sums, scalars, inputs, rtol=1e-12)
@@ -217,15 +223,15 @@ def test_direction_from_padded(fields, dtype, load_control, conjugate, serial):
 def test_step_and_project(fields, load_control, serial):
     # The solver's first direction t = g on the contact set (0 off it), so that g·t > 0 and τ > 0,
     # and r = K t of a positive operator, here r = 2 t (padded holds r / 0.5), so that t·Kt > 0.
-    f = dict(fields, t=np.where(fields["p"] > 0, fields["g"], 0.0))
+    f = dict(fields, t=np.where(fields["p"] > 0, fields["g"] - SHIFT, 0.0))
     padded = padded_of(4.0 * f["t"], 3)
     stack = stacked(f, "p", "g", "t")
     delta = np.full(f["p"].shape, np.nan)
     n_contact = float(np.count_nonzero(f["p"] > 0))
-    inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "LOAD": 2.5, "CELL_AREA": 0.5}
+    inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "LOAD": 2.5, "CELL_AREA": 0.5, "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
     projection.step_and_project(padded, 0.5, stack, delta, sums, serial)
-    _, new, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"], f["t"], n_contact,
+    _, new, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"] - SHIFT, f["t"], n_contact,
                                                        load_control, 2.5, 0.5)
     assert new is not None and scalars["TAU"] > 0  # the step was taken
     np.testing.assert_allclose(delta, delta_ref, rtol=1e-12, atol=1e-14)
@@ -246,7 +252,7 @@ def test_step_and_project_without_descent_leaves_p(fields, serial):
     padded = padded_of(-f["t"], 3)
     stack = stacked(f, "p", "g", "t")
     delta = np.full(f["p"].shape, np.nan)
-    inputs = {"LOAD_CONTROL": 0.0, "N_CONTACT": float(np.count_nonzero(f["p"] > 0))}
+    inputs = {"LOAD_CONTROL": 0.0, "N_CONTACT": float(np.count_nonzero(f["p"] > 0)), "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
     projection.step_and_project(padded, 1.0, stack, delta, sums, serial)
     assert sums[-1, projection.DENOMINATOR] <= 0.0
@@ -263,18 +269,18 @@ def test_rescale_and_mask(fields, move_u, serial):
     k_direction = padded_of(f["r"] / 2.0, 2, np.float32, seed=7)
     correction = padded_of(f["t"], 3, np.float32)
     out = np.full(f["p"].shape, np.nan)
-    inputs = {"TAU": 0.3, "LOAD_CONTROL": 1.0, "SCALE": 1.5}
+    inputs = {"TAU": 0.3, "LOAD_CONTROL": 1.0, "SCALE": 1.5, "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
     projection.rescale_and_mask(stack, move_u, k_direction, 2.0, correction, 0.5, 0.25, out, sums, serial)
     r = 2.0 * k_direction[:, : f["p"].shape[1]].astype(np.float64)
     q, u_ref, g_ref, out_ref, scalars = twin.rescale_and_mask(
-        f["p"], f["g"], f["t"], 1.5, f["u"], r, 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25, 1.0
-    )
+        f["p"], f["g"] - SHIFT, f["t"], 1.5, f["u"], r, 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25,
+        1.0)
     np.testing.assert_allclose(stack[projection.P], q, atol=1e-15)
     check_scalars(sums, scalars, inputs)
     if move_u:
         np.testing.assert_allclose(stack[projection.DISPLACEMENT], u_ref, rtol=1e-14, atol=1e-15)
-        np.testing.assert_allclose(stack[projection.GAP], g_ref, rtol=1e-14, atol=1e-14)
+        np.testing.assert_allclose(stack[projection.GAP] - scalars["SHIFT"], g_ref, rtol=1e-14, atol=1e-14)
         np.testing.assert_allclose(out, out_ref, rtol=1e-14, atol=1e-14)
     else:
         assert np.isnan(out).all()

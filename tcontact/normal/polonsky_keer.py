@@ -137,8 +137,9 @@ class ConstrainedCG:
         # The kernels bound to these arrays for the whole solve: each launch sets only what changes.
         self.kernels = projection.SolverKernels(self.fields, self.work, self.sums, self.serial)
         self.offset = 0.0 if self.load_control else float(approach)
-        # True when u, the shifted gap g and its masked copy in ``work`` are current (computed
-        # in place by the previous iteration), else the next iteration computes u = K p.
+        # True when u, the gap (stored unshifted, its SHIFT in the scalars) and its masked copy in
+        # ``work`` are current (computed in place by the previous iteration), else the next
+        # iteration computes u = K p.
         self.gap_current = False
         self.since_refresh = 0
         self.iteration = 0
@@ -229,9 +230,8 @@ class ConstrainedCG:
     def outcome(self) -> Outcome:
         """Final deformed gap (ny, nx) [m] for the final pressure (u = K p in float64), and the record."""
         padded = self.conv.padded_product(self.p)
-        # The gap unshifted (the kernel of every refresh, so no other compiled instance): its
-        # contact-set mean is the approach under load control.
-        self.scalars[projection.LOAD_CONTROL] = 0.0
+        # The gap u + h (the kernel of every refresh, so no other compiled instance; the field is
+        # stored unshifted): its contact-set mean is the approach under load control.
         self.kernels.gap_mask_from_padded(padded, self.conv.scale, 0.0)
         sum_g, n_contact = self.scalars[[projection.RAW_SUM_G, projection.N_CONTACT]].tolist()
         if self.load_control:
