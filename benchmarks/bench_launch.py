@@ -108,17 +108,19 @@ def solver_probes(ny: int, nx: int) -> dict:
     rng = np.random.default_rng(3)
     fields = rng.random((pj.N_FIELDS, ny, nx))
     work = np.zeros((ny, nx), dtype=np.float32)
+    direction = np.zeros((ny, nx), dtype=np.float32)
     sums = np.zeros((ny + 1, pj.N_SCALARS))
     sums[-1, pj.G_OLD] = 1.0
     lx = padded_shape(ny, nx)[1]
     padded = rng.random((ny, lx))
     correction = rng.random((ny, lx)).astype(np.float32)
-    bound = pj.SolverKernels(fields, work, sums, True)
+    bound = pj.SolverKernels(fields, work, direction, sums, True)
     return {
-        "solver_update_direction": (lambda: pj.update_direction(fields, work, sums, True), bound.update_direction),
+        "solver_update_direction": (lambda: pj.update_direction(fields, direction, sums, True), bound.update_direction),
         "solver_gap_mask_from_padded": (lambda: pj.gap_mask_from_padded(padded, 1.0, fields, 0.0, work, sums, True),
                                         lambda: bound.gap_mask_from_padded(padded, 1.0, 0.0)),
-        "solver_rescale_and_mask": (lambda: pj.rescale_and_mask(fields, 2, correction, 1.0, correction, 0.5, 0.0, work, sums, True),
+        "solver_rescale_and_mask": (lambda: pj.rescale_and_mask(fields, direction, 2, correction, 1.0, correction, 0.5, 0.0, work,
+                                                                sums, True),
                                     lambda: bound.rescale_and_mask(2, correction, 1.0, correction, 0.5, 0.0)),
     }
 

@@ -149,8 +149,9 @@ def single_passes(ny: int, nx: int) -> dict:
     sums = np.zeros((ny + 1, projection.N_SCALARS))
     sums[-1, projection.N_CONTACT] = 1.0
     kernels = {
-        "step_and_project": lambda serial: projection.step_and_project(padded, 0.5, fields, delta, sums, serial),
-        "rescale_and_mask": lambda serial: projection.rescale_and_mask(fields, 1, delta, 1.0, delta, 0.0, 0.0, delta, sums, serial),
+        "step_and_project": lambda serial: projection.step_and_project(padded, 0.5, fields, delta, delta, sums, serial),
+        "rescale_and_mask": lambda serial: projection.rescale_and_mask(fields, delta, 1, delta, 1.0, delta, 0.0, 0.0, delta, sums,
+                                                                         serial),
     }
     out = {}
     for name, kernel in kernels.items():

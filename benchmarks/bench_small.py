@@ -277,8 +277,8 @@ def warm_starts(loads_kn: list[float]) -> dict:
 
 def launch_costs(ny: int, nx: int, calls: int = 300) -> dict:
     """Median wall time [s] of one launch of two solver kernels on an (ny, nx) grid:
-    ``update_direction`` (3 ndarray arguments: the stacked fields, the transform's input and the
-    sums) and ``rescale_and_mask`` (5 ndarrays, 4 scalars), with the outer loop serial and
+    ``update_direction`` (3 ndarray arguments: the stacked fields, the search direction and the
+    sums) and ``rescale_and_mask`` (6 ndarrays, 4 scalars), with the outer loop serial and
     parallel (``launch_<kernel>_serial_s``, ``launch_<kernel>_parallel_s``, alternating call by
     call), in the mode the solver picks there (``launch_<kernel>_s``:
     :func:`tcontact.backend.serial_loops_for`), and of the update of ``update_direction`` in numpy
@@ -294,8 +294,9 @@ def launch_costs(ny: int, nx: int, calls: int = 300) -> dict:
     sums = np.zeros((ny + 1, projection.N_SCALARS))
     sums[-1, projection.G_OLD] = 1.0
     kernels = {
-        "update_direction": lambda serial: projection.update_direction(fields, copy, sums, serial),
-        "rescale_and_mask": lambda serial: projection.rescale_and_mask(fields, 1, copy, 1.0, copy, 0.0, 0.0, copy, sums, serial),
+        "update_direction": lambda serial: projection.update_direction(fields, t, sums, serial),
+        "rescale_and_mask": lambda serial: projection.rescale_and_mask(fields, t, 1, copy, 1.0, copy, 0.0, 0.0, copy, sums,
+                                                                         serial),
     }
     times: dict[str, list[float]] = {}
     for _ in range(calls):

@@ -62,13 +62,13 @@ DISPLACEMENT = 2
 #: scalar; zero mean on the contact set under load control, SHIFT = 0 otherwise), so the shift
 #: is never written back (one pass writes a field less).
 GAP = 3
-#: Conjugate search direction t (in the units of p, Pa).
-DIRECTION = 4
 #: Number of slots: the first axis of ``fields``. Neither the previous pressure nor r = K t is
 #: stored: ``rescale_and_mask`` recomputes the stepped pressure from p, t and g (which the step
 #: leaves as they were) and reads K t from its padded product, two fields fewer to write and
-#: 16 B per cell less memory.
-N_FIELDS = 5
+#: 16 B per cell less memory. The conjugate search direction t (in the units of p, Pa) is an
+#: array of its own, ``direction`` (ny, nx), in the precision of the search transforms: it is
+#: the input of the transform K t, and p and u both move along that same t (p − τ t, u − τ K t).
+N_FIELDS = 4
 
 #: Columns of the scalars row, the last row of ``sums`` (shape (ny + 1, N_SCALARS)): the
 #: solver's scalars, reduced from the rows' partial sums and used inside the kernels that
@@ -235,11 +235,8 @@ def conjugate_beta(sums: ti.template(), g_norm: REAL):
 
 
 @ti.kernel
-def update_direction(fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.template()):
-    """Without preconditioner: G_NORM = GAP_NORM, β (``conjugate_beta``); DIRECTION t = g + β t on the contact set, 0 elsewhere.
-
-    ``t_copy`` = t in its own precision (the transform's input).
-    """
+def update_direction(fields: FIELDS, direction: ANY, sums: SUMS, serial: ti.template()):
+    """Without preconditioner: G_NORM = GAP_NORM, β (``conjugate_beta``); ``direction`` t = g + β t on the contact set, 0 elsewhere."""
     ti.loop_config(serialize=True)
     for _ in range(1):
         conjugate_beta(sums, sums[sums.shape[0] - 1, GAP_NORM])
@@ -250,9 +247,8 @@ def update_direction(fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.templat
         for ix in range(fields.shape[2]):
             tk = ti.cast(0.0, REAL)
             if fields[P, iy, ix] > 0.0:
-                tk = (fields[GAP, iy, ix] - shift) + beta * fields[DIRECTION, iy, ix]
-            fields[DIRECTION, iy, ix] = tk
-            t_copy[iy, ix] = tk
+                tk = (fields[GAP, iy, ix] - shift) + beta * direction[iy, ix]
+            direction[iy, ix] = tk
 
 
 @ti.func
@@ -285,13 +281,14 @@ def preconditioned_beta(sums: ti.template()):
 
 
 @ti.kernel
-def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, t_copy: ANY, sums: SUMS, serial: ti.template()):
-    """With the preconditioner: DIRECTION t = z + β t on the contact set, 0 elsewhere, z = P(scale · padded − Z_SHIFT).
+def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, direction: ANY, sums: SUMS,
+                          serial: ti.template()):
+    """With the preconditioner: ``direction`` t = z + β t on the contact set, 0 elsewhere, z = P(scale · padded − Z_SHIFT).
 
     ``padded`` holds C⁻¹ of the masked gap (the preconditioner, on its circulant grid: rows of
     length Mx >= nx); the sums of z and z·g over the contact set give Z_SHIFT, G_NORM = Σ_c z·g
-    (z with its mean removed) and β (``preconditioned_beta``) before t is updated;
-    ``t_copy`` = t in its own precision. The preconditioned gap z is never stored.
+    (z with its mean removed) and β (``preconditioned_beta``) before t is updated. The
+    preconditioned gap z is never stored.
     Under Taichi's fast math LLVM may vectorize the masked sums of a row (and contract z·g into
     FMAs), which changes their last bits against a sequential sum: the same for every thread
     count and loop mode, since each row is still summed by one thread in one compiled order.
@@ -309,13 +306,13 @@ def direction_from_padded(padded: ANY, scale: REAL, fields: FIELDS, t_copy: ANY,
         for ix in range(fields.shape[2]):
             tk = ti.cast(0.0, REAL)
             if fields[P, iy, ix] > 0.0:
-                tk = scale * padded[iy, ix] - shift + beta * fields[DIRECTION, iy, ix]
-            fields[DIRECTION, iy, ix] = tk
-            t_copy[iy, ix] = tk
+                tk = scale * padded[iy, ix] - shift + beta * direction[iy, ix]
+            direction[iy, ix] = tk
 
 
 @ti.func
-def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), sums: ti.template(), iy):
+def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), direction: ti.template(),
+                  sums: ti.template(), iy):
     """Row iy, r = K t = scale · padded (cropped), over the contact set: [0] Σ r, [1] Σ r·t, [2] Σ t, [3] Σ g·t."""
     shift = sums[sums.shape[0] - 1, SHIFT]
     s0 = ti.cast(0.0, REAL)
@@ -325,7 +322,7 @@ def step_dots_row(padded: ti.template(), scale: REAL, fields: ti.template(), sum
     for ix in range(fields.shape[2]):
         if fields[P, iy, ix] > 0.0:
             rk = scale * padded[iy, ix]
-            tk = fields[DIRECTION, iy, ix]
+            tk = ti.cast(direction[iy, ix], REAL)
             s0 += rk
             s1 += rk * tk
             s2 += tk
@@ -373,7 +370,8 @@ def stepped_pressure(pk: REAL, tk: REAL, gk: REAL, tau: REAL) -> REAL:
 
 
 @ti.func
-def step_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.template(), iy):
+def step_row(fields: ti.template(), direction: ti.template(), tau: REAL, delta: ti.template(), sums: ti.template(),
+             iy):
     """Row iy of the step (see ``step_and_project``): δ, and sums[iy]: [0] Σ p_new, [1] overlaps, [2] |c_new|, [3] clipped."""
     shift = sums[sums.shape[0] - 1, SHIFT]
     s0 = ti.cast(0.0, REAL)
@@ -382,7 +380,7 @@ def step_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.te
     s3 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
         pk = fields[P, iy, ix]
-        tk = fields[DIRECTION, iy, ix]
+        tk = ti.cast(direction[iy, ix], REAL)
         gk = fields[GAP, iy, ix] - shift
         new = stepped_pressure(pk, tk, gk, tau)
         d = ti.cast(0.0, REAL)
@@ -404,7 +402,8 @@ def step_row(fields: ti.template(), tau: REAL, delta: ti.template(), sums: ti.te
 
 
 @ti.func
-def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, k_direction: ti.template(),
+def rescale_row(fields: ti.template(), direction: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32,
+                k_direction: ti.template(),
                 k_scale: REAL, correction: ti.template(), weight: REAL, offset: REAL, sums: ti.template(), iy):
     """Row iy of ``rescale_and_mask``'s first pass; sums[iy]: [0] Σ|p − p_old|, [1] Σ p, [2] Σ_c g, [3] |c| (0, 0 with move_u = 0).
 
@@ -419,7 +418,7 @@ def rescale_row(fields: ti.template(), scale: REAL, tau: REAL, move_u: ti.i32, k
     s3 = ti.cast(0.0, REAL)
     for ix in range(fields.shape[2]):
         old = fields[P, iy, ix]
-        pk = stepped_pressure(old, fields[DIRECTION, iy, ix], fields[GAP, iy, ix] - shift, tau) * scale
+        pk = stepped_pressure(old, ti.cast(direction[iy, ix], REAL), fields[GAP, iy, ix] - shift, tau) * scale
         fields[P, iy, ix] = pk
         s0 += ti.abs(pk - old)
         s1 += pk
@@ -468,7 +467,8 @@ def step_counts(sums: ti.template()):
 
 
 @ti.kernel
-def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums: SUMS, serial: ti.template()):
+def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, direction: ANY, delta: ANY, sums: SUMS,
+                     serial: ti.template()):
     """The step length τ from r = K t (the padded product), then the step, projection and re-entry of p, in one launch.
 
     r = scale · padded (cropped); DENOMINATOR and TAU (``step_length``); if the denominator is
@@ -481,7 +481,7 @@ def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums:
     """
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
-        step_dots_row(padded, scale, fields, sums, iy)
+        step_dots_row(padded, scale, fields, direction, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
         step_length(sums)
@@ -489,7 +489,7 @@ def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums:
     for iy in range(fields.shape[1]):
         ny = sums.shape[0] - 1
         if sums[ny, DENOMINATOR] > 0.0:
-            step_row(fields, sums[ny, TAU], delta, sums, iy)
+            step_row(fields, direction, sums[ny, TAU], delta, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
         if sums[sums.shape[0] - 1, DENOMINATOR] > 0.0:
@@ -498,8 +498,8 @@ def step_and_project(padded: ANY, scale: REAL, fields: FIELDS, delta: ANY, sums:
 
 @ti.kernel
 def rescale_and_mask(
-    fields: FIELDS, move_u: ti.i32, k_direction: ANY, k_scale: REAL, correction: ANY, weight: REAL, offset: REAL,
-    out: ANY, sums: SUMS, serial: ti.template(),
+    fields: FIELDS, direction: ANY, move_u: ti.i32, k_direction: ANY, k_scale: REAL, correction: ANY, weight: REAL,
+    offset: REAL, out: ANY, sums: SUMS, serial: ti.template(),
 ):
     """p = SCALE · p_new, the step's pressure; scalars CHANGE = Σ|p − p_old|, TOTAL = Σ p. With ``move_u`` also the new u and gap, its shift and masked copy.
 
@@ -518,8 +518,8 @@ def rescale_and_mask(
     ti.loop_config(serialize=serial)
     for iy in range(fields.shape[1]):
         ny = sums.shape[0] - 1
-        rescale_row(fields, sums[ny, SCALE], sums[ny, TAU], move_u, k_direction, k_scale, correction, weight, offset,
-                    sums, iy)
+        rescale_row(fields, direction, sums[ny, SCALE], sums[ny, TAU], move_u, k_direction, k_scale, correction,
+                    weight, offset, sums, iy)
     ti.loop_config(serialize=True)
     for _ in range(1):
         change_and_shift(sums, move_u)
@@ -533,16 +533,19 @@ def rescale_and_mask(
             mask_norms(sums)
 
 
-def check_solver_arrays(fields, work, sums) -> tuple[int, int]:
+def check_solver_arrays(fields, work, sums, direction=None) -> tuple[int, int]:
     """(ny, nx) of the solver's arrays, or ValueError where the kernels would index past them.
 
-    ``fields`` (N_FIELDS, ny, nx), ``work`` (ny, nx) (float64 or float32), ``sums`` (ny + 1, N_SCALARS).
+    ``fields`` (N_FIELDS, ny, nx), ``work`` and ``direction`` (ny, nx) (float64 or float32),
+    ``sums`` (ny + 1, N_SCALARS).
     """
     if fields.ndim != 3 or fields.shape[0] != N_FIELDS:
         raise ValueError(f"fields must have shape ({N_FIELDS}, ny, nx), got {fields.shape}")
     ny, nx = fields.shape[1:]
     if work.shape != (ny, nx):
         raise ValueError(f"the work buffer must have shape {(ny, nx)} (the fields' grid), got {work.shape}")
+    if direction is not None and direction.shape != (ny, nx):
+        raise ValueError(f"the direction must have shape {(ny, nx)} (the fields' grid), got {direction.shape}")
     if sums.shape != (ny + 1, N_SCALARS):
         raise ValueError(f"sums must have shape {(ny + 1, N_SCALARS)} (ny + 1, N_SCALARS), got {sums.shape}")
     return ny, nx
@@ -551,9 +554,10 @@ def check_solver_arrays(fields, work, sums) -> tuple[int, int]:
 class SolverKernels:
     """The solver's kernels bound to the arrays of one solve: call them with the arguments that change.
 
-    ``fields`` (N_FIELDS, ny, nx) float64, ``work`` (ny, nx) in the search precision (the
-    transforms' input: the masked gap, the direction copy, the departure δ), ``sums``
-    (ny + 1, N_SCALARS) float64, ``serial`` the loop mode. Each attribute is a
+    ``fields`` (N_FIELDS, ny, nx) float64, ``work`` (ny, nx) in the search precision (a
+    transform's input: the masked gap, the departure δ), ``direction`` (ny, nx) the search
+    direction t in the same precision (the input of K t), ``sums`` (ny + 1, N_SCALARS) float64,
+    ``serial`` the loop mode. Each attribute is a
     :class:`tcontact.kernels.launch.KernelLauncher` taking the remaining arguments of its kernel:
 
     - ``gap_mask_from_padded(padded, scale, offset)``;
@@ -564,14 +568,14 @@ class SolverKernels:
     ``padded`` and ``correction`` must cover the (ny, nx) grid (as for an ordinary call).
     """
 
-    def __init__(self, fields, work, sums, serial: bool):
-        check_solver_arrays(fields, work, sums)
+    def __init__(self, fields, work, direction, sums, serial: bool):
+        check_solver_arrays(fields, work, sums, direction)
         common = {"fields": fields, "sums": sums, "serial": bool(serial)}
         self.gap_mask_from_padded = KernelLauncher(gap_mask_from_padded, out=work, **common)
-        self.update_direction = KernelLauncher(update_direction, t_copy=work, **common)
-        self.direction_from_padded = KernelLauncher(direction_from_padded, t_copy=work, **common)
-        self.step_and_project = KernelLauncher(step_and_project, delta=work, **common)
-        self.rescale_and_mask = KernelLauncher(rescale_and_mask, out=work, **common)
+        self.update_direction = KernelLauncher(update_direction, direction=direction, **common)
+        self.direction_from_padded = KernelLauncher(direction_from_padded, direction=direction, **common)
+        self.step_and_project = KernelLauncher(step_and_project, direction=direction, delta=work, **common)
+        self.rescale_and_mask = KernelLauncher(rescale_and_mask, direction=direction, out=work, **common)
 
     def launchers(self) -> dict:
         """The launchers by kernel name."""

@@ -17,10 +17,7 @@ from tcontact.halfspace.transforms import padded_shape
 
 SHAPES = [(5, 7), (8, 8), (1, 13)]
 #: The fields of the fixture by the stacked slot they go into.
-SLOT = {
-    "p": projection.P, "h": projection.UNDEFORMED_GAP, "u": projection.DISPLACEMENT, "g": projection.GAP,
-    "t": projection.DIRECTION,
-}
+SLOT = {"p": projection.P, "h": projection.UNDEFORMED_GAP, "u": projection.DISPLACEMENT, "g": projection.GAP}
 
 
 @pytest.fixture(params=SHAPES, ids=lambda s: f"{s[0]}x{s[1]}")
@@ -185,18 +182,18 @@ def test_gap_mask_from_padded(fields, dtype, load_control, serial):
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("conjugate", [1.0, 0.0])
 def test_update_direction(fields, dtype, conjugate, serial):
+    """t = g + β t in place, in the direction's own precision (the search transforms')."""
     f = fields
-    stack = stacked(f, "g", "p", "t")
-    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
+    stack = stacked(f, "g", "p")
+    t = f["t"].astype(dtype)
     inputs = {"GAP_NORM": 2.1, "G_OLD": 3.0, "CONJUGATE": conjugate, "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.update_direction(stack, copy, sums, serial)
+    projection.update_direction(stack, t, sums, serial)
     scalars = twin.conjugate_beta(2.1, 3.0, conjugate)
-    ref = twin.update_direction(f["g"] - SHIFT, f["p"], f["t"], scalars["BETA"])
-    np.testing.assert_allclose(stack[projection.DIRECTION], ref, atol=1e-15)
-    np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=0)
+    ref = twin.update_direction(f["g"] - SHIFT, f["p"], f["t"].astype(dtype).astype(np.float64), scalars["BETA"])
+    np.testing.assert_allclose(t, ref, rtol=np.finfo(dtype).eps, atol=1e-15)
     check_scalars(sums, scalars, inputs)
-    check_untouched(stack, f, read={"g", "p"}, written={"t"})
+    check_untouched(stack, f, read={"g", "p"}, written=set())
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
@@ -204,19 +201,19 @@ def test_update_direction(fields, dtype, conjugate, serial):
 def test_direction_from_padded(fields, dtype, load_control, conjugate, serial):
     f = fields
     padded = padded_of(f["r"], 5, dtype)
-    stack = stacked(f, "p", "g", "t")
-    copy = np.full(f["t"].shape, np.nan, dtype=dtype)
+    stack = stacked(f, "p", "g")
+    t = f["t"].astype(dtype)
     n_contact = float(np.count_nonzero(f["p"] > 0))
     inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "SUM_G": 0.3, "G_OLD": 3.0, "CONJUGATE": conjugate,
               "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.direction_from_padded(padded, 2.0, stack, copy, sums, serial)
-    ref, scalars = twin.preconditioned_direction(
-        padded.astype(np.float64), 2.0, f["p"], f["g"] - SHIFT, f["t"], n_contact, 0.3, 3.0, conjugate, load_control)
-    np.testing.assert_allclose(stack[projection.DIRECTION], ref, rtol=1e-13, atol=1e-14)
-    np.testing.assert_allclose(copy, ref, rtol=np.finfo(dtype).eps, atol=1e-14)
+    projection.direction_from_padded(padded, 2.0, stack, t, sums, serial)
+    ref, scalars = twin.preconditioned_direction(padded.astype(np.float64), 2.0, f["p"], f["g"] - SHIFT,
+                                                 f["t"].astype(dtype).astype(np.float64), n_contact, 0.3, 3.0,
+                                                 conjugate, load_control)
+    np.testing.assert_allclose(t, ref, rtol=max(1e-13, np.finfo(dtype).eps), atol=1e-14)
     check_scalars(sums, scalars, inputs, rtol=1e-12)
-    check_untouched(stack, f, read={"p", "g"}, written={"t"})
+    check_untouched(stack, f, read={"p", "g"}, written=set())
 
 
 @pytest.mark.parametrize("load_control", [1.0, 0.0])
@@ -225,22 +222,24 @@ def test_step_and_project(fields, load_control, serial):
     # and r = K t of a positive operator, here r = 2 t (padded holds r / 0.5), so that t·Kt > 0.
     f = dict(fields, t=np.where(fields["p"] > 0, fields["g"] - SHIFT, 0.0))
     padded = padded_of(4.0 * f["t"], 3)
-    stack = stacked(f, "p", "g", "t")
+    stack = stacked(f, "p", "g")
+    t = f["t"].copy()
     delta = np.full(f["p"].shape, np.nan)
     n_contact = float(np.count_nonzero(f["p"] > 0))
     inputs = {"LOAD_CONTROL": load_control, "N_CONTACT": n_contact, "LOAD": 2.5, "CELL_AREA": 0.5, "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.step_and_project(padded, 0.5, stack, delta, sums, serial)
+    projection.step_and_project(padded, 0.5, stack, t, delta, sums, serial)
     _, new, delta_ref, scalars = twin.step_and_project(padded, 0.5, f["p"], f["g"] - SHIFT, f["t"], n_contact,
                                                        load_control, 2.5, 0.5)
     assert new is not None and scalars["TAU"] > 0  # the step was taken
     np.testing.assert_allclose(delta, delta_ref, rtol=1e-12, atol=1e-14)
     assert np.count_nonzero(delta) == scalars["N_OVERLAP"] + scalars["N_CLIPPED"]  # only those points depart
     check_scalars(sums, scalars, inputs, rtol=1e-12)
-    check_untouched(stack, f, read={"p", "g", "t"}, written=set())  # the rescale stores the new p
+    check_untouched(stack, f, read={"p", "g"}, written=set())  # the rescale stores the new p
+    np.testing.assert_array_equal(t, f["t"])
     # The rescale that follows stores the stepped pressure the step's sums describe.
     out = np.full(f["p"].shape, np.nan)
-    projection.rescale_and_mask(stack, 0, padded, 0.5, delta, 0.0, 0.0, out, sums, serial)
+    projection.rescale_and_mask(stack, t, 0, padded, 0.5, delta, 0.0, 0.0, out, sums, serial)
     np.testing.assert_allclose(stack[projection.P], new * sums[-1, projection.SCALE], rtol=1e-12, atol=1e-14)
     assert (stack[projection.P] >= 0).all()
     np.testing.assert_allclose(stack[projection.P].sum(), scalars["SUM_P"] * sums[-1, projection.SCALE], rtol=1e-12)
@@ -250,28 +249,29 @@ def test_step_and_project_without_descent_leaves_p(fields, serial):
     """A direction with t·Kt <= 0 (here K t = −t) gives no step: δ is not written."""
     f = fields
     padded = padded_of(-f["t"], 3)
-    stack = stacked(f, "p", "g", "t")
+    stack = stacked(f, "p", "g")
     delta = np.full(f["p"].shape, np.nan)
     inputs = {"LOAD_CONTROL": 0.0, "N_CONTACT": float(np.count_nonzero(f["p"] > 0)), "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.step_and_project(padded, 1.0, stack, delta, sums, serial)
+    projection.step_and_project(padded, 1.0, stack, f["t"].copy(), delta, sums, serial)
     assert sums[-1, projection.DENOMINATOR] <= 0.0
     check_scalars(sums, {"DENOMINATOR": sums[-1, projection.DENOMINATOR], "TAU": 0.0}, inputs)
     assert np.isnan(delta).all()
-    check_untouched(stack, f, read={"p", "g", "t"}, written=set())
+    check_untouched(stack, f, read={"p", "g"}, written=set())
 
 
 @pytest.mark.parametrize("move_u", [0, 1, 2])
 def test_rescale_and_mask(fields, move_u, serial):
     f = fields
-    read = {"t", "g", "u", "h"} if move_u else {"t", "g"}  # with move_u = 0 only p, t and g are read
+    read = {"g", "u", "h"} if move_u else {"g"}  # with move_u = 0 only p, t and g are read
     stack = stacked(f, "p", *read)
     k_direction = padded_of(f["r"] / 2.0, 2, np.float32, seed=7)
     correction = padded_of(f["t"], 3, np.float32)
     out = np.full(f["p"].shape, np.nan)
     inputs = {"TAU": 0.3, "LOAD_CONTROL": 1.0, "SCALE": 1.5, "SHIFT": SHIFT}
     sums = sums_for(f["p"].shape, **inputs)
-    projection.rescale_and_mask(stack, move_u, k_direction, 2.0, correction, 0.5, 0.25, out, sums, serial)
+    projection.rescale_and_mask(stack, f["t"].copy(), move_u, k_direction, 2.0, correction, 0.5, 0.25, out, sums,
+                                serial)
     r = 2.0 * k_direction[:, : f["p"].shape[1]].astype(np.float64)
     q, u_ref, g_ref, out_ref, scalars = twin.rescale_and_mask(
         f["p"], f["g"] - SHIFT, f["t"], 1.5, f["u"], r, 0.3, move_u, correction.astype(np.float64), 0.5, f["h"], 0.25,

@@ -38,7 +38,7 @@ def fast_path(request):
 
 
 def solver_arrays(seed: int):
-    """Random fields (p of mixed sign: contact and non-contact points), work, sums as a solve starts them."""
+    """Random fields (p of mixed sign: contact and non-contact points), work, direction, sums as a solve starts them."""
     rng = np.random.default_rng(seed)
     fields = rng.standard_normal((projection.N_FIELDS, NY, NX))
     fields[projection.UNDEFORMED_GAP] = np.abs(fields[projection.UNDEFORMED_GAP])
@@ -47,11 +47,12 @@ def solver_arrays(seed: int):
     sums[-1, projection.G_OLD] = 1.0
     sums[-1, projection.LOAD] = 2.0
     sums[-1, projection.CELL_AREA] = 0.01
-    return fields, np.zeros((NY, NX), dtype=np.float32), sums
+    direction = rng.standard_normal((NY, NX)).astype(np.float32)
+    return fields, np.zeros((NY, NX), dtype=np.float32), direction, sums
 
 
-def kernel_sequence(rng, fields):
-    """Ten launches over the solver's kernels: (name, free arguments), made as the current ``fields`` stand.
+def kernel_sequence(rng, direction):
+    """Ten launches over the solver's kernels: (name, free arguments), made as the current ``direction`` stands.
 
     Random products, except that of the step: K t is t plus noise, so that t·Kt > 0 and the step
     moves p without clipping the whole contact set (as in a solve).
@@ -65,7 +66,7 @@ def kernel_sequence(rng, fields):
         elif kind == 1:
             yield "direction_from_padded", (padded32, 2.0)
         elif kind == 2:
-            padded32[:, :NX] = 4.0 * fields[projection.DIRECTION] + 0.1 * padded32[:, :NX]
+            padded32[:, :NX] = 4.0 * direction + 0.1 * padded32[:, :NX]
             yield "step_and_project", (padded32, 0.25)
         elif kind == 3:
             k_direction = rng.standard_normal((NY, LX)).astype(np.float32)
@@ -74,10 +75,10 @@ def kernel_sequence(rng, fields):
             yield "update_direction", ()
 
 
-def ordinary(name: str, free: tuple, fields, work, sums, serial: bool) -> None:
+def ordinary(name: str, free: tuple, fields, work, direction, sums, serial: bool) -> None:
     """The same launch as an ordinary Taichi call with every argument."""
     kernel = getattr(projection, name)
-    fixed = {"fields": fields, "sums": sums, "serial": serial, "out": work, "t_copy": work, "delta": work}
+    fixed = {"fields": fields, "sums": sums, "serial": serial, "out": work, "direction": direction, "delta": work}
     names = list(inspect.signature(kernel).parameters)
     it = iter(free)
     kernel(*[fixed[n] if n in fixed else next(it) for n in names])
@@ -88,7 +89,7 @@ def ordinary(name: str, free: tuple, fields, work, sums, serial: bool) -> None:
 def test_every_solver_kernel_writes_the_same_bits_as_the_ordinary_call(taichi_cpu, fast_path, serial):
     bound_arrays, plain_arrays = solver_arrays(5), solver_arrays(5)
     kernels = projection.SolverKernels(*bound_arrays, serial)
-    for name, free in kernel_sequence(np.random.default_rng(6), bound_arrays[0]):
+    for name, free in kernel_sequence(np.random.default_rng(6), bound_arrays[2]):
         getattr(kernels, name)(*free)
         ordinary(name, free, *plain_arrays, serial)
         for got, want in zip(bound_arrays, plain_arrays):
@@ -104,17 +105,17 @@ def test_launchers_of_one_kernel_with_other_dtypes_use_their_own_instances(taich
     """Launchers bound one after another, alternating the search precision (work and padded float32 or
     float64: two compiled instances, found again by signature for the later launchers): each as the ordinary call."""
     for dtype in (np.float32, np.float64, np.float32, np.float64):
-        fields, work, sums = solver_arrays(7)
-        work = work.astype(dtype)
-        plain = [a.copy() for a in (fields, work, sums)]
+        fields, work, direction, sums = solver_arrays(7)
+        work, direction = work.astype(dtype), direction.astype(dtype)
+        plain = [a.copy() for a in (fields, work, direction, sums)]
         padded = np.random.default_rng(8).standard_normal((NY, LX)).astype(dtype)
-        kernels = projection.SolverKernels(fields, work, sums, True)
+        kernels = projection.SolverKernels(fields, work, direction, sums, True)
         kernels.gap_mask_from_padded(padded.astype(np.float64), 1.5, 0.25)
         kernels.direction_from_padded(padded, 2.0)
-        projection.gap_mask_from_padded(padded.astype(np.float64), 1.5, plain[0], 0.25, plain[1], plain[2], True)
-        projection.direction_from_padded(padded, 2.0, plain[0], plain[1], plain[2], True)
+        projection.gap_mask_from_padded(padded.astype(np.float64), 1.5, plain[0], 0.25, plain[1], plain[3], True)
+        projection.direction_from_padded(padded, 2.0, plain[0], plain[2], plain[3], True)
         assert kernels.direction_from_padded.fast
-        assert all(np.array_equal(a, b) for a, b in zip((fields, work, sums), plain)), dtype
+        assert all(np.array_equal(a, b) for a, b in zip((fields, work, direction, sums), plain)), dtype
 
 
 def hertz_pressure(approach: float | None = None):
@@ -193,19 +194,19 @@ def test_the_solver_takes_the_fast_path_on_the_cpu_and_falls_back_outside_the_te
                                                                                               monkeypatch):
     previous = launch.set_enabled(True)
     try:
-        fields, work, sums = solver_arrays(1)
-        fast = projection.SolverKernels(fields, work, sums, True)
+        arrays = solver_arrays(1)
+        fast = projection.SolverKernels(*arrays, True)
         fast.update_direction()
         assert fast.update_direction.fast and fast.update_direction.refusal is None
         # A Taichi outside the range the fast path was tested with: the ordinary call, same bits.
         monkeypatch.setattr(launch, "TAICHI_VERSIONS", ((0, 1, 0), (0, 2, 0)))
-        copies = [a.copy() for a in (fields, work, sums)]
+        copies = [a.copy() for a in arrays]
         slow = projection.SolverKernels(*copies, True)
         slow.update_direction()
         fast.update_direction()
         slow.update_direction()
         assert slow.update_direction.fast is False and "outside the tested range" in slow.update_direction.refusal
-        assert all(np.array_equal(a, b) for a, b in zip((fields, work, sums), copies))
+        assert all(np.array_equal(a, b) for a, b in zip(arrays, copies))
     finally:
         launch.set_enabled(previous)
 
@@ -224,9 +225,9 @@ def test_missing_taichi_internals_fall_back_to_the_ordinary_call(taichi_cpu):
         for primal, reason in ((None, "no _primal"), (object(), "internals are not as expected")):
             if primal is not None:
                 wrapper._primal = primal
-            fields, work, sums = solver_arrays(2)
+            fields, _, work, sums = solver_arrays(2)
             copies = [a.copy() for a in (fields, work, sums)]
-            launcher = launch.KernelLauncher(wrapper, fields=fields, t_copy=work, sums=sums, serial=True)
+            launcher = launch.KernelLauncher(wrapper, fields=fields, direction=work, sums=sums, serial=True)
             for _ in range(2):
                 launcher()
                 kernel(*copies, True)
@@ -251,24 +252,28 @@ def test_a_kernel_with_a_return_value_is_left_to_the_ordinary_call(taichi_cpu):
 
 @pytest.mark.parametrize("fast_path", [True, False], indirect=True)
 def test_bad_bindings_are_refused_with_the_argument_named(taichi_cpu, fast_path):
-    fields, work, sums = solver_arrays(3)
+    fields, work, direction, sums = solver_arrays(3)
     with pytest.raises(ValueError, match="'fields' must have dtype float64, got float32"):
-        launch.KernelLauncher(projection.update_direction, fields=fields.astype(np.float32), t_copy=work,
+        launch.KernelLauncher(projection.update_direction, fields=fields.astype(np.float32), direction=direction,
                               sums=sums, serial=True)
     with pytest.raises(ValueError, match="'fields' must have 3 dimensions"):
-        launch.KernelLauncher(projection.update_direction, fields=fields[0], t_copy=work, sums=sums, serial=True)
-    with pytest.raises(ValueError, match="'t_copy' must be C-contiguous"):
-        launch.KernelLauncher(projection.update_direction, fields=fields, t_copy=work.T, sums=sums, serial=True)
+        launch.KernelLauncher(projection.update_direction, fields=fields[0], direction=direction, sums=sums,
+                              serial=True)
+    with pytest.raises(ValueError, match="'direction' must be C-contiguous"):
+        launch.KernelLauncher(projection.update_direction, fields=fields, direction=direction.T, sums=sums,
+                              serial=True)
     with pytest.raises(ValueError, match="'sums' must be a numpy ndarray, got list"):
-        launch.KernelLauncher(projection.update_direction, fields=fields, t_copy=work, sums=sums.tolist(),
+        launch.KernelLauncher(projection.update_direction, fields=fields, direction=direction, sums=sums.tolist(),
                               serial=True)
     with pytest.raises(TypeError, match="template parameter 'serial' must be fixed"):
-        launch.KernelLauncher(projection.update_direction, fields=fields, t_copy=work, sums=sums)
+        launch.KernelLauncher(projection.update_direction, fields=fields, direction=direction, sums=sums)
     with pytest.raises(ValueError, match=r"sums must have shape \(14, 26\)"):
-        projection.SolverKernels(fields, work, sums[:-1], True)
+        projection.SolverKernels(fields, work, direction, sums[:-1], True)
     with pytest.raises(ValueError, match=r"work buffer must have shape \(13, 21\)"):
-        projection.SolverKernels(fields, work[:, :-1].copy(), sums, True)
-    kernels = projection.SolverKernels(fields, work, sums, True)
+        projection.SolverKernels(fields, work[:, :-1].copy(), direction, sums, True)
+    with pytest.raises(ValueError, match=r"direction must have shape \(13, 21\)"):
+        projection.SolverKernels(fields, work, direction[:, :-1].copy(), sums, True)
+    kernels = projection.SolverKernels(fields, work, direction, sums, True)
     good = np.zeros((NY, LX))
     for _ in range(2):  # the first call binds, the second re-launches the bound context
         kernels.gap_mask_from_padded(good, 1.0, 0.0)
@@ -297,7 +302,7 @@ fields = rng.standard_normal((projection.N_FIELDS, 5, 7))
 work, sums = np.zeros((5, 7)), np.zeros((6, projection.N_SCALARS))
 sums[-1, projection.G_OLD], sums[-1, projection.GAP_NORM] = 1.0, 2.0
 plain = [a.copy() for a in (fields, work, sums)]
-kernel = launch.KernelLauncher(projection.update_direction, fields=fields, t_copy=work, sums=sums, serial=True)
+kernel = launch.KernelLauncher(projection.update_direction, fields=fields, direction=work, sums=sums, serial=True)
 for _ in range(2):
     kernel()
     projection.update_direction(*plain, True)
@@ -306,7 +311,7 @@ for _ in range(2):
 kernel()
 projection.update_direction(*plain, True)
 same = all(np.array_equal(a, b) for a, b in zip((fields, work, sums), plain))
-print(kernel.fast, kernel.binds, same, float(np.abs(fields[projection.DIRECTION]).max()) > 0)
+print(kernel.fast, kernel.binds, same, float(np.abs(work).max()) > 0)
 """
 
 

@@ -21,10 +21,11 @@ K δ in the same precision, after an iteration in which a point left or entered 
 departure of those points from the plain step p − τ t). The displacement u = K p itself is
 updated in place, u = s·(u − τ K t + K δ), and transformed afresh in float64 only at the
 start, every ``REFRESH_EVERY`` iterations and at the end, so the gap, the residual and every
-sum are float64 and the fixed point is that of the float64 operator. Two pairs per iteration
+sum are float64 and the fixed point is that of the float64 operator; only the search direction t
+is stored in the search precision (the input of K t: p and u then move along the same t). Two pairs per iteration
 is the floor of preconditioned CG with this projection: the contact-set mask between C⁻¹ and
-K keeps the two products from sharing a transform. Fields are float64 arrays of shape
-(ny, nx) indexed [iy, ix]; h and u in m, p in Pa. The state keeps them as views of one stacked
+K keeps the two products from sharing a transform. Fields are arrays of shape (ny, nx)
+indexed [iy, ix]; h and u in m, p and t in Pa. The state keeps the float64 ones as views of one stacked
 array (``projection.N_FIELDS``, ny, nx), so that each kernel launch takes one array for all of
 them (fewer launch arguments: less of Taichi's per-argument cost, which dominates small grids),
 and binds the kernels to those arrays once per solve (``projection.SolverKernels``: on the
@@ -117,12 +118,14 @@ class ConstrainedCG:
         self.h = self.fields[projection.UNDEFORMED_GAP]
         self.u = self.fields[projection.DISPLACEMENT]
         self.g = self.fields[projection.GAP]
-        self.t = self.fields[projection.DIRECTION]
         self.h[...] = h
         self.p[...] = initial_pressure(h, cell_area, e_star, load, approach, p_init)
-        # The one input buffer of the search transforms, in their precision: the masked gap,
-        # then the direction t, then the departure δ of the projection (see step).
+        # The input buffer of two search transforms, in their precision: the masked gap, then
+        # the departure δ of the projection (see step).
         self.work = np.empty(shape, dtype=search_dtype)
+        # The search direction t, in the same precision: the input of K t, and the direction
+        # both p and u move along.
+        self.t = np.zeros(shape, dtype=search_dtype)
         # Row partial sums (ny rows) and, in the last row, the scalars the kernels reduce them to
         # in a fixed order and use (columns named in kernels.projection).
         self.sums = np.zeros((shape[0] + 1, projection.N_SCALARS))
@@ -135,7 +138,7 @@ class ConstrainedCG:
         # (``serial`` None: the backend's policy for this size).
         self.serial = backend.serial_loops_for(h.size) if serial is None else bool(serial)
         # The kernels bound to these arrays for the whole solve: each launch sets only what changes.
-        self.kernels = projection.SolverKernels(self.fields, self.work, self.sums, self.serial)
+        self.kernels = projection.SolverKernels(self.fields, self.work, self.t, self.sums, self.serial)
         self.offset = 0.0 if self.load_control else float(approach)
         # True when u, the gap (stored unshifted, its SHIFT in the scalars) and its masked copy in
         # ``work`` are current (computed in place by the previous iteration), else the next
@@ -165,7 +168,7 @@ class ConstrainedCG:
         return self.scalars[projection.N_CONTACT] > 0.0
 
     def _direction(self) -> None:
-        """Update the search direction t in place (and its copy in ``work``); the kernel computes β and G_NORM.
+        """Update the search direction t in place; the kernel computes β and G_NORM.
 
         With the preconditioner z = P(C⁻¹ P g − mean) enters t = z + β t directly; its norm
         Σ_c z·g = Σ_c (C⁻¹Pg)·g − shift·Σ_c g follows from the sums of the same pass.
@@ -211,7 +214,7 @@ class ConstrainedCG:
         if not self._gap_on_contact():
             return True
         self._direction()
-        k_direction = self.conv.padded_product(self.work)
+        k_direction = self.conv.padded_product(self.t)
         self.kernels.step_and_project(k_direction, self.conv.scale)
         if not self.scalars[projection.DENOMINATOR] > 0.0:
             # t vanished on the contact set: the iterate is stationary (p is as it was).
