@@ -19,8 +19,7 @@ A GPU or other transform can replace them by providing the three methods of
 
 Threads: padded grids of :data:`THREADED_FROM` points and more are transformed with every
 core this process may run on (as Taichi's kernels are), smaller ones with one thread, where
-starting threads costs more than it saves. Measured on the shared 2-core machine: the process
-time of a pair rises by 0–10 % with two workers (benchmarks/RESULTS.md).
+starting threads costs more than it saves (measured on the 2-core VM, see the constant).
 """
 
 from __future__ import annotations
@@ -60,8 +59,13 @@ class RealTransform(Protocol):
         """
 
 
-#: Padded grids of at least this many points (Ly·Lx) are transformed with several threads.
-THREADED_FROM = 1 << 20
+#: Padded grids of at least this many points (Ly·Lx) are transformed with several threads:
+#: 1.5 · 2^18. ducc0 pairs with their multiply, one thread / two, best of 20 with 32 MB of
+#: other memory written between (2026-12-25, benchmarks/RESULTS.md): float32 384×512 1.11 /
+#: 1.67 ms, 512×512 1.64 / 1.61, 512×768 1.43 / 1.47, 600×800 2.46 / 1.66, 770×1024 4.17 /
+#: 3.29, 784×1024 4.35 / 3.59; float64 512×768 2.52 / 2.22, 770×1024 7.55 / 4.66 ms (the
+#: middle level of a 1024² solve and its fine preconditioner pair, one thread under 2^20 before).
+THREADED_FROM = 3 << 17
 
 def available_cores() -> int:
     """Cores this process may run on (its affinity mask where the platform has one)."""
