@@ -34,6 +34,9 @@ Per case and N, in a fresh subprocess (so peak RSS is that solve's process):
   column, in the precision the solve used);
   fine pairs/it: pairs of either kind on the fine grid per fine-level iteration (the final u = K p included);
 - floor [ms] = Σ pairs × pair time, per kind and precision; × floor = time / floor;
+- pairs in a solve [ms]: the wall time of the same pairs summed over the instrumented solve,
+  as they run between the solver's kernels (their caches shared with the kernels' passes, so
+  above the floor's best-of pairs); × those = time / that: what the kernels and the rest add;
 - launches: Taichi kernel launches of the solve (all levels).
 Counting runs in a separate, instrumented solve; the timed solves are not instrumented.
 
@@ -113,7 +116,8 @@ pair = {f"{kind}{dtype}": pair_time(dtype, kind == "pc") for kind in ("", "pc") 
 # A counted kernel keeps the kernel's signature but not Taichi's internals, so the solver's
 # kernel launchers (tcontact.kernels.launch, where the tree has it) take the ordinary call
 # through the counter in this solve only.
-count = {"float64": 0.0, "float32": 0.0, "pcfloat64": 0.0, "pcfloat32": 0.0, "fine_pairs": 0, "its": 0, "launches": 0}
+count = {"float64": 0.0, "float32": 0.0, "pcfloat64": 0.0, "pcfloat32": 0.0, "fine_pairs": 0, "its": 0, "launches": 0,
+         "pairs_s": 0.0}
 def counting(fn, key=None):
     def wrapped(*a, **k):
         count["launches"] += key is None
@@ -121,6 +125,10 @@ def counting(fn, key=None):
             inverse = bool(k.get("inverse", a[2] if len(a) > 2 else False)) and hasattr(a[0], "circulant_shape")
             count[("pc" if inverse else "") + str(a[1].dtype)] += a[0].ny * a[0].nx / (fine[0] * fine[1])
             count["fine_pairs"] += (a[0].ny, a[0].nx) == fine
+            t0 = time.perf_counter()
+            result = fn(*a, **k)
+            count["pairs_s"] += time.perf_counter() - t0  # the pairs as they run inside a solve
+            return result
         elif key:
             count[key] += 1
         return fn(*a, **k)
@@ -150,7 +158,7 @@ print(json.dumps({"cells": [fine[1], fine[0]], "its": res.convergence.iterations
                   "pairs64": count["float64"], "pairs32": count["float32"], "pc64": count["pcfloat64"], "pc32": count["pcfloat32"],
                   "fine_pairs": count["fine_pairs"], "launches": count["launches"], "time_s": min(times),
                   "cpu_s": cpus[int(np.argmin(times))], "cold_s": cold[0], "cold_cpu_s": cold[1], "pair64_s": pair["float64"], "pair32_s": pair["float32"],
-                  "pc64_s": pair["pcfloat64"], "pc32_s": pair["pcfloat32"],
+                  "pc64_s": pair["pcfloat64"], "pc32_s": pair["pcfloat32"], "pairs_in_solve_s": count["pairs_s"],
                   "peak_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "modules": [sys.modules["tcontact"].__file__, kproj.__file__]}))
 """
@@ -205,8 +213,10 @@ def row(case: str, control: str, n: str, r: dict, base: dict | None, dp: float) 
     cells = [case, control, n, f"{r['cells'][0]}×{r['cells'][1]}", f"{r['time_s'] * 1e3:.1f}", f"{r['cpu_s'] * 1e3:.1f}",
              f"{r['cold_s'] * 1e3:.1f} / {r['cold_cpu_s'] * 1e3:.1f}",
              r["its"], r["all_its"], pairs,
-             f"{r['fine_pairs'] / max(r['its'], 1):.2f}", pair_ms, f"{floor * 1e3:.1f}", f"{r['time_s'] / floor:.2f}", r["launches"],
-             f"{r['peak_MiB']:.0f}"]
+             f"{r['fine_pairs'] / max(r['its'], 1):.2f}", pair_ms, f"{floor * 1e3:.1f}", f"{r['time_s'] / floor:.2f}"]
+    in_solve = r.get("pairs_in_solve_s")
+    cells += [f"{in_solve * 1e3:.1f}", f"{r['time_s'] / in_solve:.2f}"] if in_solve else ["–", "–"]
+    cells += [r["launches"], f"{r['peak_MiB']:.0f}"]
     if base is not None:
         cells += [f"{base['time_s'] * 1e3:.1f}", f"{base['cpu_s'] * 1e3:.1f}", f"{base['cold_cpu_s'] * 1e3:.1f}",
                   base["all_its"],
@@ -234,7 +244,7 @@ def main() -> None:
     if any(not all(v.isdigit() for v in size.split("x")) or size.count("x") > 1 for size in sizes):
         ap.error(f"--sizes {args.sizes!r}: give a comma list of N or NXxNY (cell counts)")
     cols = ["case", "control", "N", "cells", "time [ms]", "CPU [ms]", "cold time / CPU [ms]", "its", "all its", "pairs f64 + f32", "fine pairs/it", "pair f64 / f32 [ms]",
-            "floor [ms]", "× floor", "launches", "peak RSS [MiB]"]
+            "floor [ms]", "× floor", "pairs in a solve [ms]", "× those", "launches", "peak RSS [MiB]"]
     if args.baseline_src:
         cols += ["baseline [ms]", "baseline CPU [ms]", "baseline cold CPU [ms]", "baseline all its", "baseline/this", "CPU baseline/this",
                  "max |Δp|/p_max"] + (["baseline/this by round"] if args.rounds > 1 else [])
