@@ -34,21 +34,21 @@ from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 
 #: Limits of one grid. Memory per fine cell (n = nx·ny cells, padded to Ly·Lx ≈ 4n points, the
 #: half spectrum Ly·(Lx/2 + 1) ≈ 2n; the preconditioner's circulant grid My·Mx ≈ n points):
-#: the solver's float64 fields h, p, g, t, u (40 B) and its float32 search buffer
-#: (4 B); the kernel spectrum (float64, 16 B, cached per grid) with its float32 copy (8 B), the
-#: circulant's eigenvalues (float64, 4 B, cached) and their float32 inverse (2 B); while a
-#: float32 search transform on the padded grid runs, its row spectra (complex64, 8 B), the
-#: padded spectrum (complex64, 16 B) and the ny × Lx inverse rows (float32, 8 B) (a quarter of
-#: that for the preconditioner's pair); a float64 u = K p (at the start, every 8 iterations, at
-#: the end) twice that: about 150 B per cell while iterating; and, kept per thread between the
-#: pairs (``Ducc0PrunedFFT``, up to ``transforms.BUFFER_BYTES``), the float32 layouts of K
-#: (rows and padded spectrum, 24 B) and of C⁻¹ (8 B), and below 2048² the float64 one of K (48 B). Building the spectra briefly holds the table of Love coefficients by
-#: offset (float64, ~8 B) and its transforms (~24 B); the coarse levels add a quarter and a
-#: sixteenth of the fine grid's. Measured peak RSS (Hertz 460/300, benchmarks/RESULTS.md,
-#: 2026-12-15 08:27–08:30 UTC): 398 MiB at 1024×771, 987 MiB at 2048×1541, 2794 MiB at
-#: 4096×3082, against about 170 MiB for the process itself (Python, numpy, scipy, ducc0,
-#: Taichi): about 210 B per cell at 4096×3082. MAX_CELLS (2^24 = 4096², 16.8 M cells)
-#: therefore needs about 3.5 GiB (estimated from 210 B per cell, not run at exactly 2^24).
+#: the solver's float64 fields h, p, g, u (32 B), its search direction t and search buffer in
+#: the search precision (float32: 8 B); the kernel spectrum (float64, 16 B, cached per grid)
+#: with its float32 copy (8 B), the circulant's eigenvalues (float64, 4 B, cached) and their
+#: float32 inverse (2 B); kept per thread between the pairs (``Ducc0PrunedFFT``, up to
+#: ``transforms.BUFFER_BYTES``) the float32 layouts of K (rows and padded spectrum, 24 B) and
+#: of C⁻¹ (8 B), and below 4096² the float64 one of K (48 B); while a pair runs, its result
+#: (float32 8 B; float64 16 B, and at 4096² the float64 layout made for the call, 48 B) and the
+#: K t product held until the rescale (8 B). Building the spectra briefly holds the table of
+#: Love coefficients by offset (float64, ~8 B) and its transforms (~24 B); the coarse levels
+#: add a quarter and a sixteenth of the fine grid's. Measured peak RSS (Hertz 460/300,
+#: benchmarks/RESULTS.md, 2026-12-25 09:47–09:57 UTC): 436 MiB at 1024×771, 1125 MiB at
+#: 2048×1541, 2730 MiB at 4096×3082, against about 170 MiB for the process itself (Python,
+#: numpy, scipy, ducc0, Taichi): about 213 B per cell at 4096×3082. MAX_CELLS (2^24 = 4096²,
+#: 16.8 M cells) therefore needs about 3.5 GiB (estimated from 213 B per cell, not run at
+#: exactly 2^24).
 MAX_CELLS_PER_AXIS = 8192
 MAX_CELLS = 1 << 24
 MIN_CELLS_PER_AXIS = 4
@@ -86,13 +86,14 @@ class GridSettings:
             time at 1024² on Hertz and S1002/UIC60 patches (benchmarks/bench_iterations.py).
         preconditioner: "fft32" (default): conjugate directions from the FFT-preconditioned
             gap (one more transform pair per iteration, about half the iterations at 256² and
-            fewer still on finer grids), with the transforms that only steer the search (the
-            preconditioner's C⁻¹ g, C T. Chan's optimal circulant of the influence matrix on the
-            unpadded grid; K t for the step length; K δ of the clipped and re-entered points)
-            in single precision; u = K p, the gap, the residual and every sum stay
-            float64 (measured: the same iteration counts as "fft" and pressures within 4e-9
-            p_max of it, 64²–512², Hertz and S1002/UIC60, benchmarks/RESULTS.md); "fft": the
-            same in double precision; "none": plain Polonsky–Keer (double precision).
+            fewer still on finer grids), with the search direction t and the transforms that
+            only steer the search (the preconditioner's C⁻¹ g, C T. Chan's optimal circulant of
+            the influence matrix on the unpadded grid; K t for the step length; K δ of the
+            clipped and re-entered points) in single precision; u = K p, p, the gap, the
+            residual and every sum stay float64 (measured: the same iteration counts as "fft"
+            and pressures within 2.2e-9 p_max of it, 64²–512², Hertz and S1002/UIC60 0 and
+            +3 mm, 2026-12-25); "fft": the same in double precision; "none": plain
+            Polonsky–Keer (double precision).
     """
 
     cell: float | None = None
