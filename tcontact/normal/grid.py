@@ -29,6 +29,7 @@ from ..errors import (
 )
 from ..gaps import Gap, Window
 from ..halfspace.convolution import DCFFTConvolution
+from ..kernels.convolution import love_offsets
 from ..results import ContactResult, Convergence, PressureField, summarize_field
 from .polonsky_keer import IterationCallback, Outcome, solve_constrained
 
@@ -224,6 +225,10 @@ def warm_up(cells: int | None = None, search_dtype: type | None = None) -> float
         conv.serial = serial
         solve_constrained(h, conv, 1.0, 1.0, load=1.0, tol=1e-3, max_iter=2, search_dtype=np.dtype(dtype).type,
                           serial=serial)
+        # The kernels of the Love table that a new grid's spectra need, in this loop mode too
+        # (the 4 × 4 grid above built its table with the serial loops): measured ~0.1 s to load
+        # the parallel instance in the first large solve of a process.
+        love_offsets(np.empty((2, 2)), 1.0, 1.0, serial)
         _WARMED.add((arch, serial, dtype))
     return time.perf_counter() - start
 
