@@ -21,12 +21,13 @@ K δ in the same precision, after an iteration in which a point left or entered 
 departure of those points from the plain step p − τ t). The displacement u = K p itself is
 updated in place, u = s·(u − τ K t + K δ), and transformed afresh in float64 only at the
 start, every ``REFRESH_EVERY`` iterations and at the end, so the gap, the residual and every
-sum are float64 and the fixed point is that of the float64 operator; only the search direction t
-is stored in the search precision (the input of K t: p and u then move along the same t). Two pairs per iteration
-is the floor of preconditioned CG with this projection: the contact-set mask between C⁻¹ and
-K keeps the two products from sharing a transform. Fields are arrays of shape (ny, nx)
-indexed [iy, ix]; h and u in m, p and t in Pa. The state keeps the float64 ones as views of one stacked
-array (``projection.N_FIELDS``, ny, nx), so that each kernel launch takes one array for all of
+sum are float64 and the fixed point is that of the float64 operator; only the search
+direction t is stored in the search precision (the input of K t: p and u then move along the
+same t). Two pairs per iteration is the floor of preconditioned CG with this projection: the
+contact-set mask between C⁻¹ and K keeps the two products from sharing a transform. Fields
+are arrays of shape (ny, nx) indexed [iy, ix]; h and u in m, p and t in Pa. The state keeps
+the float64 ones as views of one stacked array (``projection.N_FIELDS``, ny, nx), so that
+each kernel launch takes one array for all of
 them (fewer launch arguments: less of Taichi's per-argument cost, which dominates small grids),
 and binds the kernels to those arrays once per solve (``projection.SolverKernels``: on the
 CPU each launch then sets only the arguments that change in one reused launch context,
