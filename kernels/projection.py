@@ -533,7 +533,7 @@ def rescale_and_mask(
             mask_norms(sums)
 
 
-def check_solver_arrays(fields, work, sums, direction=None) -> tuple[int, int]:
+def check_solver_arrays(fields, work, direction, sums) -> tuple[int, int]:
     """(ny, nx) of the solver's arrays, or ValueError where the kernels would index past them.
 
     ``fields`` (N_FIELDS, ny, nx), ``work`` and ``direction`` (ny, nx) (float64 or float32),
@@ -544,7 +544,7 @@ def check_solver_arrays(fields, work, sums, direction=None) -> tuple[int, int]:
     ny, nx = fields.shape[1:]
     if work.shape != (ny, nx):
         raise ValueError(f"the work buffer must have shape {(ny, nx)} (the fields' grid), got {work.shape}")
-    if direction is not None and direction.shape != (ny, nx):
+    if direction.shape != (ny, nx):
         raise ValueError(f"the direction must have shape {(ny, nx)} (the fields' grid), got {direction.shape}")
     if sums.shape != (ny + 1, N_SCALARS):
         raise ValueError(f"sums must have shape {(ny + 1, N_SCALARS)} (ny + 1, N_SCALARS), got {sums.shape}")
@@ -569,7 +569,7 @@ class SolverKernels:
     """
 
     def __init__(self, fields, work, direction, sums, serial: bool):
-        check_solver_arrays(fields, work, sums, direction)
+        check_solver_arrays(fields, work, direction, sums)
         common = {"fields": fields, "sums": sums, "serial": bool(serial)}
         self.gap_mask_from_padded = KernelLauncher(gap_mask_from_padded, out=work, **common)
         self.update_direction = KernelLauncher(update_direction, direction=direction, **common)

@@ -67,6 +67,7 @@ class RealTransform(Protocol):
 #: middle level of a 1024² solve and its fine preconditioner pair, one thread under 2^20 before).
 THREADED_FROM = 3 << 17
 
+
 def available_cores() -> int:
     """Cores this process may run on (its affinity mask where the platform has one)."""
     if hasattr(os, "sched_getaffinity"):
