@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/bench_floor.py [--sizes 64,256,512,1024] [--cases hertz-460/300,...]
         [--controls load,approach] [--repeat 3] [--one-core] [--baseline-src DIR] [--rounds R]
+        [--backed-memory-mib M]
 
 Cases as in bench_iterations.py: Hertz 460/300 at 100 kN and the S1002/UIC60 patches at lateral
 shifts 0 and +3 mm (first patch); N cells along the longer side of the window (1.25× the
@@ -23,8 +24,11 @@ Per case and N, in a fresh subprocess (so peak RSS is that solve's process):
   3); in trees without ``padded_product``, ``transform.forward`` + ``inverse`` without the multiply;
 - time / CPU [ms]: wall and process time of the whole solve (best of --repeat), kernels compiled
   and the kernel spectra of its grids cached by the first solve;
-- cold time / CPU [ms]: the same for that first solve of the process (kernels compiled, the
-  Love kernels and their spectra built in the clock, as in bench_peers.py);
+- cold time / CPU / system [ms]: the same for that first solve of the process (every kernel
+  instance loaded beforehand by ``grid.warm_up()`` where the tree has it; the Love kernels and
+  their spectra built and the transforms' buffers made in the clock, as in bench_peers.py), and the part of
+  its CPU time spent in the operating system (``getrusage`` ``ru_stime``: mostly page faults of
+  the memory the process touches for the first time);
 - its: fine-level iterations; all: iterations on every level of the multilevel start;
 - pairs: transform pairs of the whole solve (every ``padded_product``, or ``apply`` and
   ``apply_inverse`` in code without it; coarse
@@ -49,6 +53,12 @@ between the two solutions. On a machine shared with other jobs the CPU ratio is 
 --rounds R runs both trees R times per row, alternating which goes first, and reports each
 tree's fastest round and the ratio of every round (the VM's speed drifts by tens of per cent
 within minutes: a single pair of children can land in different phases).
+--backed-memory-mib M runs, right before each child, a process that writes M MiB and exits.
+On a virtual machine whose balloon driver reports free memory to the host (virtio-balloon free
+page reporting: free 2 MiB blocks are handed back and the host backs them again on the next
+touch), the first touch of a huge page costs far more than on a machine whose memory is in use;
+a block freed by that process is still backed for a moment, so the child's cold solve then
+runs as it would where the memory was not handed back. Default 0: the machine as it is.
 """
 
 from __future__ import annotations
@@ -88,9 +98,12 @@ if control == "approach":
 else:
     prescribed = {"load": load}
 solve_grid(QuadraticGap(0.3, 0.3), e_star, load=1e5, settings=GridSettings(cells=16))  # JIT warm-up
-t0, c0 = time.perf_counter(), time.process_time()
+import tcontact.normal.grid as tgrid
+if hasattr(tgrid, "warm_up"):
+    tgrid.warm_up()  # every kernel instance (a large grid's parallel ones too), as bench_peers.py does
+t0, c0, s0 = time.perf_counter(), time.process_time(), resource.getrusage(resource.RUSAGE_SELF).ru_stime
 res = solve_grid(gap, e_star, **prescribed, settings=settings)  # cold: builds and caches the kernel spectra
-cold = (time.perf_counter() - t0, time.process_time() - c0)
+cold = (time.perf_counter() - t0, time.process_time() - c0, resource.getrusage(resource.RUSAGE_SELF).ru_stime - s0)
 fine = res.pressure.shape
 times, cpus = [], []
 for _ in range(repeat):
@@ -157,7 +170,7 @@ np.save(out, res.pressure.pressure)
 print(json.dumps({"cells": [fine[1], fine[0]], "its": res.convergence.iterations, "all_its": count["its"],
                   "pairs64": count["float64"], "pairs32": count["float32"], "pc64": count["pcfloat64"], "pc32": count["pcfloat32"],
                   "fine_pairs": count["fine_pairs"], "launches": count["launches"], "time_s": min(times),
-                  "cpu_s": cpus[int(np.argmin(times))], "cold_s": cold[0], "cold_cpu_s": cold[1], "pair64_s": pair["float64"], "pair32_s": pair["float32"],
+                  "cpu_s": cpus[int(np.argmin(times))], "cold_s": cold[0], "cold_cpu_s": cold[1], "cold_sys_s": cold[2], "pair64_s": pair["float64"], "pair32_s": pair["float32"],
                   "pc64_s": pair["pcfloat64"], "pc32_s": pair["pcfloat32"], "pairs_in_solve_s": count["pairs_s"],
                   "peak_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "modules": [sys.modules["tcontact"].__file__, kproj.__file__]}))
@@ -176,11 +189,17 @@ def link_package_dirs(src: Path) -> None:
             link.symlink_to(Path("..") / name)
 
 
+#: The process of ``--backed-memory-mib``: writes the given MiB and exits.
+TOUCH = "import sys, numpy as np; np.ones(int(sys.argv[1]) << 17)"
+
+
 def run_child(case: str, n: str, repeat: int, src: str | None, out: Path, control: str = "load",
-              one_core: bool = False) -> dict:
+              one_core: bool = False, backed_mib: int = 0) -> dict:
     """One case of size ``n`` ("N" or "NXxNY") under ``control`` (load or approach) in a fresh
-    process (against ``src`` when given; on one core with ``one_core``); its record, or an
-    'error' entry."""
+    process (against ``src`` when given; on one core with ``one_core``; right after a process that
+    wrote ``backed_mib`` MiB where > 0); its record, or an 'error' entry."""
+    if backed_mib > 0:
+        subprocess.run([sys.executable, "-c", TOUCH, str(backed_mib)], check=True)
     env = dict(os.environ)
     if src:
         env["PYTHONPATH"] = src
@@ -211,7 +230,8 @@ def row(case: str, control: str, n: str, r: dict, base: dict | None, dp: float) 
     if pc:
         pair_ms += f" (C⁻¹ {r['pc32_s' if r.get('pc32') else 'pc64_s'] * 1e3:.2f})"
     cells = [case, control, n, f"{r['cells'][0]}×{r['cells'][1]}", f"{r['time_s'] * 1e3:.1f}", f"{r['cpu_s'] * 1e3:.1f}",
-             f"{r['cold_s'] * 1e3:.1f} / {r['cold_cpu_s'] * 1e3:.1f}",
+             f"{r['cold_s'] * 1e3:.1f} / {r['cold_cpu_s'] * 1e3:.1f}"
+             + (f" / {r['cold_sys_s'] * 1e3:.1f}" if "cold_sys_s" in r else ""),
              r["its"], r["all_its"], pairs,
              f"{r['fine_pairs'] / max(r['its'], 1):.2f}", pair_ms, f"{floor * 1e3:.1f}", f"{r['time_s'] / floor:.2f}"]
     in_solve = r.get("pairs_in_solve_s")
@@ -234,16 +254,20 @@ def main() -> None:
     ap.add_argument("--baseline-src", help="source tree of the code to compare with, in the same run")
     ap.add_argument("--rounds", type=int, default=1,
                     help="run each tree this many times, alternating which goes first (default 1)")
+    ap.add_argument("--backed-memory-mib", type=int, default=0, metavar="M",
+                    help="before each child, run a process that writes M MiB (default 0: none; see the docstring)")
     args = ap.parse_args()
     if args.rounds < 1:
         ap.error(f"--rounds {args.rounds}: give a number of rounds >= 1")
+    if args.backed_memory_mib < 0:
+        ap.error(f"--backed-memory-mib {args.backed_memory_mib}: give a size in MiB >= 0")
     controls = args.controls.split(",")
     if not controls or any(c not in ("load", "approach") for c in controls):
         ap.error(f"--controls {args.controls!r}: give a comma list of load, approach")
     sizes = args.sizes.split(",")
     if any(not all(v.isdigit() for v in size.split("x")) or size.count("x") > 1 for size in sizes):
         ap.error(f"--sizes {args.sizes!r}: give a comma list of N or NXxNY (cell counts)")
-    cols = ["case", "control", "N", "cells", "time [ms]", "CPU [ms]", "cold time / CPU [ms]", "its", "all its", "pairs f64 + f32", "fine pairs/it", "pair f64 / f32 [ms]",
+    cols = ["case", "control", "N", "cells", "time [ms]", "CPU [ms]", "cold time / CPU / system [ms]", "its", "all its", "pairs f64 + f32", "fine pairs/it", "pair f64 / f32 [ms]",
             "floor [ms]", "× floor", "pairs in a solve [ms]", "× those", "launches", "peak RSS [MiB]"]
     if args.baseline_src:
         cols += ["baseline [ms]", "baseline CPU [ms]", "baseline cold CPU [ms]", "baseline all its", "baseline/this", "CPU baseline/this",
@@ -274,7 +298,7 @@ def compared_row(case: str, control: str, n: str, args, tmp: Path) -> str:
             if tree == "base" and src is None:
                 continue
             r = run_child(case, n, args.repeat, src if tree == "base" else None, theirs if tree == "base" else mine,
-                          control, args.one_core)
+                          control, args.one_core, args.backed_memory_mib)
             if "error" in r:
                 return f"| {case} | {control} | {n} | failed: {r['error']} |"
             records[tree].append(r)
