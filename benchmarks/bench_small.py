@@ -20,7 +20,8 @@ at 0.2 mm cells; here with load steps (``--loads`` kN per wheel, default 5…14 
    patch started from the previous load's pressure), a lever measured and not taken.
 2. The study end to end, interleaved in ``--repeat`` rounds, each path in a fresh process
    (``python -c``: interpreter start, imports, ``run_study`` with the pool's start, no output
-   tables or plots): this version on the local pool of 2 (workers forked from the
+   tables or plots, then ``gc.freeze()`` and the exit, as the console program ends; the
+   process's wall time lasts until its forkserver, which holds its stdout, has exited too): this version on the local pool of 2 (workers forked from the
    forkserver), the same with spawned workers (``START_METHOD = "spawn"``, how the pool
    started before), the same in the driver's process (``executor="inline"``: what the pool's
    start buys), and the reference version: the commit ``--reference-commit`` extracted with
@@ -76,7 +77,9 @@ wall = time.perf_counter() - t
 assert report.complete, report
 import tcontact
 print(json.dumps({"wall_s": wall, "tcontact": tcontact.__file__, "failed": len(report.failed),
-                  "executor": report.executor}))
+                  "executor": report.executor}), flush=True)
+import gc
+gc.freeze()  # as the console program does after its command (tcontact.cli.console_main): a fast exit
 """
 
 #: The ways a study is run in part 2: (label, executor, START_METHOD or None, reference tree?).

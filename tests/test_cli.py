@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from tcontact import STEEL, combined_modulus, hertz_exact
@@ -89,3 +90,28 @@ def test_not_converged_exits_4():
     assert "did not converge" in out.stderr
     row = json_lines(out.stdout)[0]
     assert row["converged"] is False
+
+
+def test_console_program_freezes_the_collector_only_after_its_files_are_written(tmp_path):
+    """``console_main`` (the installed ``tcontact``) runs the command, then ``gc.freeze()`` for a fast exit.
+
+    The files the command wrote are complete after the process ends: the field file carries
+    the load (Σ p ΔA = Q to 1e-6, as the grid solver keeps the load exactly) and the JSON's
+    p_max; the grid's p_max is Hertz's within 3 % at 48 cells (Hertz 1882, closed form).
+    """
+    npz = tmp_path / "fields.npz"
+    code = ("import gc, sys; from tcontact.cli import console_main; status = console_main(); "
+            "print('frozen', gc.get_freeze_count() > 0); sys.exit(status)")
+    out = subprocess.run(
+        [sys.executable, "-c", code, "solve", "--rx", "460", "--ry", "300", "--load", "100kN", "--cells", "48",
+         "--json", "--fields", str(npz)], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    *rows, last = out.stdout.splitlines()
+    assert last == "frozen True"
+    row = json_lines("\n".join(rows))[0]
+    data = np.load(npz)
+    x, y, p = data["grid_x_mm"], data["grid_y_mm"], data["grid_pressure_MPa"]
+    assert p.sum() * np.diff(x).mean() * np.diff(y).mean() == pytest.approx(100e3, rel=1e-6)
+    assert p.max() == pytest.approx(row["p_max_MPa"], rel=1e-9)
+    ref = hertz_exact(0.5 / 0.46, 0.5 / 0.3, 1e5, combined_modulus(STEEL, STEEL))
+    assert row["p_max_MPa"] == pytest.approx(ref.p_max / 1e6, rel=0.03)

@@ -11,6 +11,7 @@ Exit status: 0 ok, 2 usage, 3 invalid input (also a file that cannot be read or 
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import os
 import re
@@ -115,6 +116,22 @@ def main(argv: list[str] | None = None) -> int:
         # Taichi's own deprecation notices (raised when it is imported) are not the user's business.
         warnings.filterwarnings("ignore", category=DeprecationWarning, message=".*getdefaultlocale")
         return run_command(argv)
+
+
+def console_main() -> int:
+    """The ``tcontact`` program (console script, ``python -m tcontact.cli``): :func:`main`, then exit fast.
+
+    Once the command has run (its files written and closed, its recordings flushed and
+    disconnected, stdout flushed), every object left is frozen for the garbage collector
+    (``gc.freeze``), so the interpreter's exit only frees memory instead of collecting the
+    ~80 000 objects of numpy, scipy, Taichi and the rest: measured 0.35–0.53 s → 0.05–0.07 s
+    after a ``tcontact solve`` (three collections at exit, 0.09 + 0.10 + 0.20 s, ``gc.DEBUG_STATS``;
+    2026-12-25, benchmarks/RESULTS.md). Not in :func:`main`, which in-process callers (tests,
+    scripts) keep using with a working collector.
+    """
+    status = main()
+    gc.freeze()
+    return status
 
 
 def run_command(argv: list[str] | None) -> int:

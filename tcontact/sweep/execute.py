@@ -199,8 +199,10 @@ INTERRUPT_POLL_S = 0.1
 #: How a local pool starts its workers: "forkserver" or "spawn" (see :func:`pool_context`).
 START_METHOD = "forkserver"
 #: What the forkserver imports once, before it forks the workers: the driver's main module
-#: (as spawn would in every worker) and the worker's own import closure.
-FORKSERVER_PRELOAD = ("__main__", "tcontact.casework.worker")
+#: (as spawn would in every worker), the worker's own import closure, and last
+#: ``freeze_imports``, which freezes the objects of those imports for the garbage collector
+#: (the workers' collections skip them and the forkserver's exit does not collect them).
+FORKSERVER_PRELOAD = ("__main__", "tcontact.casework.worker", "tcontact.casework.freeze_imports")
 
 
 def pool_context() -> multiprocessing.context.BaseContext:
