@@ -19,8 +19,10 @@ at 0.2 mm cells; here with load steps (``--loads`` kN per wheel, default 5…14 
    the cost of one kernel launch on that grid; and warm starts along the load steps (each
    patch started from the previous load's pressure), a lever measured and not taken.
 2. The study end to end, interleaved in ``--repeat`` rounds, each path in a fresh process
-   (``python -c``: interpreter start, imports, ``run_study`` with the pool's start, no output
-   tables or plots, then ``gc.freeze()`` and the exit, as the console program ends; the
+   (``python -c``: interpreter start, the pool's forkserver started before the imports, as the
+   console program does for a study on the local pool, imports, ``run_study`` with the rest of
+   the pool's start, no output tables or plots, then ``gc.freeze()`` and the exit, as the
+   console program ends; the
    process's wall time lasts until its forkserver, which holds its stdout, has exited too): this version on the local pool of 2 (workers forked from the
    forkserver), the same with spawned workers (``START_METHOD = "spawn"``, how the pool
    started before), the same in the driver's process (``executor="inline"``: what the pool's
@@ -62,13 +64,18 @@ REPO = Path(__file__).resolve().parent.parent
 
 STUDY_SCRIPT = """
 import json, sys, time
+mapping, out, executor, start_method = json.loads(sys.argv[1])
+try:  # as the console program starts a study on the local pool (tcontact.cli.console_main)
+    from tcontact import local_pool
+except ImportError:  # a tree before tcontact.local_pool: its pool starts in run_study
+    local_pool = None
+if local_pool is not None:
+    local_pool.START_METHOD = start_method or local_pool.START_METHOD
+    if executor == "local":
+        local_pool.start_forkserver()  # before the imports below (a no-op for spawn)
 from tcontact import files
 from tcontact.sweep import run_study, study_from_mapping
 files.DURABLE = False
-mapping, out, executor, start_method = json.loads(sys.argv[1])
-if start_method is not None:
-    from tcontact.sweep import execute
-    execute.START_METHOD = start_method
 study = study_from_mapping(mapping)
 t = time.perf_counter()
 report = run_study(study, out, executor=executor, processes=None if executor == "inline" else 2, progress=False,

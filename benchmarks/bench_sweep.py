@@ -79,9 +79,9 @@ class WarmCluster:
         from distributed import Client, LocalCluster
 
         from tcontact.casework.cases import prepare_worker
-        from tcontact.sweep.execute import _worker_environment
+        from tcontact.local_pool import worker_environment
 
-        with _worker_environment(workers):
+        with worker_environment(workers):
             self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                         host="127.0.0.1", dashboard_address=None,
                                         scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, silence_logs=40)

@@ -5,26 +5,45 @@ method is reached through ``solve(NormalProblem(...), method)`` (:mod:`tcontact.
 gaps follow the :class:`Gap` protocols of :mod:`tcontact.gaps`.
 """
 
+import importlib
 import os as _os
 
 # Keep stdout clean (the CLI prints JSON): Taichi prints a banner on import unless told not to.
 _os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
 
-from .errors import (  # noqa: E402
-    DomainTooSmallError,
-    GridResolutionWarning,
-    InvalidInputError,
-    NoContactError,
-    NotConvergedError,
-    TContactError,
-)
-from .gaps import ApproachGap, CurvedGap, Gap, QuadraticGap, Window  # noqa: E402
-from .materials import STEEL, Material, combined_modulus  # noqa: E402
-from .normal.grid import GridSettings, solve_grid  # noqa: E402
-from .normal.hertz import HertzSolution, hertz_exact, hertz_tabulated  # noqa: E402
-from .normal.methods import available_methods, solve  # noqa: E402
-from .normal.problem import NormalProblem  # noqa: E402
-from .results import ContactResult, Convergence, PatchSummary, PressureField, result_record  # noqa: E402
+#: Where each public name lives (module relative to this package). The names are loaded on
+#: first use (PEP 562 ``__getattr__``), not by ``import tcontact``: importing a part of the
+#: package (``tcontact.cli``, ``tcontact.local_pool``) then costs only that part, so the console
+#: program can start a study's pool before it imports the solvers (numpy, scipy and Taichi
+#: take about 0.9 s; the pool's forkserver imports the same in parallel, see
+#: ``tcontact.local_pool``).
+EXPORTS = {
+    "DomainTooSmallError": ".errors", "GridResolutionWarning": ".errors", "InvalidInputError": ".errors",
+    "NoContactError": ".errors", "NotConvergedError": ".errors", "TContactError": ".errors",
+    "ApproachGap": ".gaps", "CurvedGap": ".gaps", "Gap": ".gaps", "QuadraticGap": ".gaps", "Window": ".gaps",
+    "STEEL": ".materials", "Material": ".materials", "combined_modulus": ".materials",
+    "GridSettings": ".normal.grid", "solve_grid": ".normal.grid",
+    "HertzSolution": ".normal.hertz", "hertz_exact": ".normal.hertz", "hertz_tabulated": ".normal.hertz",
+    "available_methods": ".normal.methods", "solve": ".normal.methods",
+    "NormalProblem": ".normal.problem",
+    "ContactResult": ".results", "Convergence": ".results", "PatchSummary": ".results",
+    "PressureField": ".results", "result_record": ".results",
+}
+
+
+def __getattr__(name: str):
+    """A public name of :data:`EXPORTS`, imported from its module on first use (then kept here)."""
+    module = EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(EXPORTS))
+
 
 __version__ = "0.1.0"
 

@@ -9,12 +9,15 @@ starts (issue 17: each of those imports cost every worker time before its first 
 
 from __future__ import annotations
 
+import importlib
 import json
 import subprocess
 import sys
 
 import numpy as np
+import pytest
 
+from tcontact import local_pool
 from tcontact.sweep import StudyStore, execute, run_study, study_from_mapping
 
 DRIVER_SIDE = ("matplotlib", "rerun", "tcontact.sweep", "tcontact.cli", "tcontact.viz", "pyarrow", "rich")
@@ -46,8 +49,8 @@ def test_the_pool_names_the_worker_module_as_its_initializer_and_preload():
     """What the pool starts is what the test above imported (not a driver-side module)."""
     assert execute.init_local_worker.__module__ == "tcontact.casework.worker"
     assert execute.run_cases.__module__ == "tcontact.casework.cases"
-    assert "tcontact.casework.worker" in execute.FORKSERVER_PRELOAD
-    assert execute.pool_context().get_start_method() == execute.START_METHOD != "fork"
+    assert "tcontact.casework.worker" in local_pool.FORKSERVER_PRELOAD
+    assert local_pool.pool_context().get_start_method() == local_pool.START_METHOD != "fork"
 
 
 def stored_pressures(folder) -> dict:
@@ -103,3 +106,62 @@ print(json.dumps([after_start, after_task, after_large, sorted(grid.warmed()), d
     assert after_f64 == [["cpu", False, "float32"], ["cpu", False, "float64"], ["cpu", True, "float32"],
                          ["cpu", True, "float64"]]
     assert dp < 1e-12
+
+
+def test_the_cli_package_imports_nothing_heavy():
+    """``import tcontact.cli`` (what the console program runs first) leaves numpy, scipy and Taichi
+    unimported, so that the program can start the pool's forkserver before it imports them; the
+    facade's names still resolve on first use."""
+    loaded = modules_after("import tcontact.cli")
+    assert not loaded & {"numpy", "scipy", "taichi"}, sorted(loaded & {"numpy", "scipy", "taichi"})
+    loaded = modules_after("from tcontact import solve_grid, STEEL")
+    assert {"numpy", "taichi", "tcontact.normal.grid"} <= loaded
+
+
+def test_the_facade_resolves_every_public_name_and_refuses_others():
+    import tcontact
+
+    assert set(tcontact.__all__) == set(tcontact.EXPORTS)
+    for name in tcontact.__all__:
+        assert getattr(tcontact, name) is getattr(importlib.import_module(tcontact.EXPORTS[name], "tcontact"), name)
+    assert set(tcontact.__all__) <= set(dir(tcontact))
+    with pytest.raises(AttributeError, match="no attribute 'solve_gird'"):
+        tcontact.solve_gird  # noqa: B018
+
+
+@pytest.mark.parametrize(("argv", "expected"), [
+    (["sweep", "study.toml", "--out", "o"], True),
+    (["--arch", "cpu", "sweep", "--out", "o"], True),
+    (["sweep", "--out", "o", "--processes", "2"], True),
+    (["sweep", "--out", "o", "--inline"], False),
+    (["sweep", "--out", "o", "--workers=2"], False),
+    (["sweep", "--out", "o", "--scheduler", "tcp://h:1"], False),
+    (["sweep", "--help"], False),
+    (["demo"], True),
+    (["compare", "--sweep"], True),
+    (["compare"], False),
+    (["solve", "--rx", "300"], False),
+    ([], False),
+])
+def test_the_console_program_starts_the_pool_early_only_for_a_study_on_the_local_pool(argv, expected):
+    from tcontact.cli import starts_local_pool
+
+    assert starts_local_pool(argv) is expected
+
+
+def test_a_study_from_the_console_program_runs_on_the_early_forkserver_as_in_this_process(tmp_path):
+    """``python -m tcontact.cli sweep`` starts the forkserver before its imports; its workers give
+    the pressures of the same cases run in this process, bit for bit, and the arch reaches them."""
+    out = subprocess.run(
+        [sys.executable, "-m", "tcontact.cli", "--arch", "cpu", "sweep", "--rx", "300,400", "--ry", "300",
+         "--load", "100kN", "--method", "grid", "--cells", "40", "--out", str(tmp_path / "cli"), "--quiet",
+         "--no-plots"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert "local pool" in out.stdout + out.stderr
+    study = study_from_mapping({"name": "inline", "sweep": {"rx": "300,400", "ry": "300", "load": "100kN",
+                                                            "method": "grid"},
+                                "grid": {"cells": 40}, "output": {"plots": False}})
+    run_study(study, tmp_path / "inline", executor="inline", progress=False, write_outputs=False)
+    a, b = stored_pressures(tmp_path / "cli"), stored_pressures(tmp_path / "inline")
+    assert len(a) == 2 and {k[1] for k in a} == {k[1] for k in b}
+    assert sorted(v.tobytes() for v in a.values()) == sorted(v.tobytes() for v in b.values())

@@ -1,6 +1,6 @@
 """Imported last by a local pool's forkserver: freezes what its imports made for the garbage collector.
 
-``tcontact.sweep.execute.FORKSERVER_PRELOAD`` lists this module after the worker's imports, so
+``tcontact.local_pool.FORKSERVER_PRELOAD`` lists this module after the worker's imports, so
 the forkserver imports it once, before it forks any worker. Importing it calls ``gc.freeze()``
 in that process, as Python's documentation of ``gc.freeze`` advises for a process that forks
 without exec: the workers' collections then leave the forkserver's ~80 000 objects (numpy,

@@ -19,6 +19,7 @@ import sys
 import warnings
 
 from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
+from ..local_pool import start_forkserver
 
 EXIT_OK, EXIT_USAGE, EXIT_INVALID, EXIT_NOT_CONVERGED = 0, 2, 3, 4
 #: Ctrl-C (128 + SIGINT), as a shell reports a process ended by it.
@@ -118,9 +119,34 @@ def main(argv: list[str] | None = None) -> int:
         return run_command(argv)
 
 
-def console_main() -> int:
-    """The ``tcontact`` program (console script, ``python -m tcontact.cli``): :func:`main`, then exit fast.
+#: Subcommands that run a study, on the local pool unless an option names another executor.
+STUDY_COMMANDS = ("sweep", "demo", "compare")
+#: Options of ``sweep`` that run its study elsewhere (this process or Dask).
+OTHER_EXECUTORS = ("--inline", "--scheduler", "--workers")
 
+
+def starts_local_pool(argv: list[str]) -> bool:
+    """Whether ``argv`` runs a study on the local process pool, as far as its words tell before parsing.
+
+    ``sweep`` unless it names another executor, ``demo``, ``compare --sweep``; never with
+    ``-h``/``--help``. Only a hint for :func:`console_main`: a wrong guess starts a forkserver
+    early that no pool uses, or leaves the pool to start its own, and changes no result.
+    """
+    words = [w for w in arch_first(argv) if not w.startswith("--arch=")]
+    if not words or words[0] not in STUDY_COMMANDS or "-h" in words or "--help" in words:
+        return False
+    options = {w.split("=", 1)[0] for w in words[1:]}
+    if words[0] == "compare":
+        return "--sweep" in options
+    return words[0] != "sweep" or not options & set(OTHER_EXECUTORS)
+
+
+def console_main() -> int:
+    """The ``tcontact`` program (console script, ``python -m tcontact.cli``): :func:`main`, with a pool started early and a fast exit.
+
+    A command that runs a study on the local pool (:func:`starts_local_pool`) first starts the
+    pool's forkserver (:func:`tcontact.local_pool.start_forkserver`), which then imports the
+    workers' modules while this process imports its own (about 0.9 s of CPU each).
     Once the command has run (its files written and closed, its recordings flushed and
     disconnected, stdout flushed), every object left is frozen for the garbage collector
     (``gc.freeze``), so the interpreter's exit only frees memory instead of collecting the
@@ -129,6 +155,10 @@ def console_main() -> int:
     2026-12-25, benchmarks/RESULTS.md). Not in :func:`main`, which in-process callers (tests,
     scripts) keep using with a working collector.
     """
+    if starts_local_pool(sys.argv[1:]):
+        # The pool's forkserver imports the workers' modules while this process imports the
+        # CLI's (``import tcontact`` loads nothing by itself, see ``tcontact.EXPORTS``).
+        start_forkserver()
     status = main()
     gc.freeze()
     return status

@@ -9,7 +9,7 @@ only writer of the study folder and stores each case the moment its chunk return
 Executors:
 
 - ``"local"``: :class:`concurrent.futures.ProcessPoolExecutor` whose processes (one per core
-  by default) are forked from multiprocessing's forkserver (:func:`pool_context`), which has
+  by default) are forked from multiprocessing's forkserver (:func:`tcontact.local_pool.pool_context`), which has
   imported the worker's modules (:mod:`tcontact.casework`, no plots or CLI) once; no
   services. Workers ignore SIGINT, the driver handles Ctrl-C.
 - ``"dask"``: an existing cluster (``scheduler="tcp://HOST:PORT"``) or a local Dask cluster
@@ -26,7 +26,6 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import math
-import multiprocessing
 import os
 import signal
 import threading
@@ -38,6 +37,7 @@ from pathlib import Path
 from ..casework.cases import STATUS_OK, Case, CaseResult, run_case, run_cases
 from ..casework.worker import init_local_worker
 from ..errors import InvalidInputError
+from ..local_pool import WORKER_ENVIRONMENT, pool_context, worker_environment
 from .recording import check_recordable, record_study
 from .store import StudyStore
 from .study import Study
@@ -141,41 +141,6 @@ def placement_groups(cases: list[Case], workers: int) -> list[list[Case]]:
     return groups
 
 
-def _threads_per_worker(workers: int) -> int:
-    return max(1, (os.cpu_count() or 1) // max(1, workers))
-
-
-@contextlib.contextmanager
-def _worker_environment(workers: int):
-    """Environment of the pool's workers: no thread oversubscription.
-
-    Each of ``workers`` processes gets cores/workers Taichi CPU threads
-    (``TI_CPU_MAX_NUM_THREADS``, read by ``ti.init``) and one BLAS thread (many BLAS threads
-    cost a flat wake-up per call on small vectors). Existing settings win. A spawned worker
-    inherits them; the forkserver inherits them when it starts (its numpy reads the BLAS
-    setting then), and each worker applies its own pool's (:data:`WORKER_ENVIRONMENT`, read
-    by ``ti.init`` after) in its initializer.
-    """
-    wanted = {
-        "TI_CPU_MAX_NUM_THREADS": str(_threads_per_worker(workers)),
-        "OPENBLAS_NUM_THREADS": "1",
-        "OMP_NUM_THREADS": "1",
-        "MKL_NUM_THREADS": "1",
-        "ENABLE_TAICHI_HEADER_PRINT": "False",
-    }
-    saved = {k: os.environ.get(k) for k in wanted}
-    for k, v in wanted.items():
-        os.environ.setdefault(k, v)
-    try:
-        yield
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-
-
 @contextlib.contextmanager
 def _sigint_ignored():
     """Ignore SIGINT while worker processes are started, so they inherit SIG_IGN.
@@ -196,38 +161,6 @@ def _sigint_ignored():
 
 #: How often [s] a local pool's result loop looks whether Ctrl-C or SIGTERM arrived.
 INTERRUPT_POLL_S = 0.1
-#: How a local pool starts its workers: "forkserver" or "spawn" (see :func:`pool_context`).
-START_METHOD = "forkserver"
-#: What the forkserver imports once, before it forks the workers: the driver's main module
-#: (as spawn would in every worker), the worker's own import closure, and last
-#: ``freeze_imports``, which freezes the objects of those imports for the garbage collector
-#: (the workers' collections skip them and the forkserver's exit does not collect them).
-FORKSERVER_PRELOAD = ("__main__", "tcontact.casework.worker", "tcontact.casework.freeze_imports")
-
-
-def pool_context() -> multiprocessing.context.BaseContext:
-    """The multiprocessing context of a local pool (:data:`START_METHOD`).
-
-    Not "fork": a fork of the driver copies its threads' locks mid-use (Taichi's thread
-    pool if this process ran a case, the progress bar's thread, BLAS threads). A spawned
-    worker starts a fresh interpreter and imports what it needs; the forkserver is one such
-    fresh, single-threaded process that imports :data:`FORKSERVER_PRELOAD` once and forks a
-    worker per request, so the workers share its imports instead of repeating them. Either
-    way each worker initialises Taichi itself, after its start.
-    """
-    context = multiprocessing.get_context(START_METHOD)
-    if START_METHOD == "forkserver":
-        # Read when the forkserver starts (the first pool of this process), ignored after.
-        context.set_forkserver_preload(list(FORKSERVER_PRELOAD))
-    return context
-
-
-#: Environment variables a pool worker takes from the driver at its start (see
-#: :func:`_worker_environment`; :func:`tcontact.casework.worker.init_local_worker` applies them).
-WORKER_ENVIRONMENT = ("TI_CPU_MAX_NUM_THREADS", "OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
-                      "ENABLE_TAICHI_HEADER_PRINT")
-
-
 class _LocalPool:
     def __init__(self, processes: int):
         self.processes = self.workers = processes
@@ -516,7 +449,7 @@ def _run_in_store(store: StudyStore, study: Study, *, executor, processes, sched
     # Threads for local pool workers are set from the local worker count; an external cluster's
     # workers keep their own environment.
     n_workers = 1 if executor == "inline" else (workers or processes or (os.cpu_count() or 1))
-    with _interrupts_as_keyboard() as interrupts, _worker_environment(n_workers):
+    with _interrupts_as_keyboard() as interrupts, worker_environment(n_workers):
         _compute(pending, store, report, _Run(executor, processes, scheduler, workers, chunk, progress, on_case,
                                               ids if write_outputs else None, study.name, interrupts))
     report.interrupted = report.interrupted or interrupts.received
