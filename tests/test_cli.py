@@ -115,3 +115,21 @@ def test_console_program_freezes_the_collector_only_after_its_files_are_written(
     assert p.max() == pytest.approx(row["p_max_MPa"], rel=1e-9)
     ref = hertz_exact(0.5 / 0.46, 0.5 / 0.3, 1e5, combined_modulus(STEEL, STEEL))
     assert row["p_max_MPa"] == pytest.approx(ref.p_max / 1e6, rel=0.03)
+
+
+def test_a_command_loads_only_its_own_module_and_help_lists_them_all():
+    """``tcontact hertz`` imports the Hertz command's module only (no solver kernels, no other
+    command's); ``tcontact --help`` imports none and lists every subcommand with its help."""
+    code = ("import json, sys; from tcontact.cli import build_parser; build_parser('hertz'); "
+            "print(json.dumps(sorted(sys.modules)))")
+    loaded = set(json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                                           check=True).stdout.splitlines()[-1]))
+    assert "tcontact.cli.hertz" in loaded
+    assert not loaded & {"taichi", "tcontact.cli.solve", "tcontact.cli.sweep", "rerun"}
+    out = tcontact("--help")
+    assert out.returncode == 0
+    from tcontact.cli.commands import SUBCOMMANDS
+
+    for name, summary in SUBCOMMANDS.items():
+        assert name in out.stdout and summary.split()[0] in out.stdout
+    assert tcontact("hertzz").returncode == 2

@@ -20,6 +20,7 @@ import warnings
 
 from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
 from ..local_pool import start_forkserver
+from .commands import SUBCOMMANDS
 
 EXIT_OK, EXIT_USAGE, EXIT_INVALID, EXIT_NOT_CONVERGED = 0, 2, 3, 4
 #: Ctrl-C (128 + SIGINT), as a shell reports a process ended by it.
@@ -27,8 +28,6 @@ EXIT_INTERRUPTED = 130
 #: The reader of stdout went away (128 + SIGPIPE), as a shell reports it.
 EXIT_BROKEN_PIPE = 141
 
-#: Subcommand modules, in the order they appear in ``tcontact --help``.
-SUBCOMMANDS = ["hertz", "solve", "demo", "view", "sweep", "geometry", "profiles", "compare", "wheelset"]
 
 # A value that starts with '-' but is a number, a range or a list of them, with or without
 # a unit: -2, -2mm, -.5, -1e-3, -10:10:1, -2:2:0.5mm, -5,0,5, -5kN, -inf, -nan.
@@ -87,7 +86,18 @@ def arch_first(argv: list[str]) -> list[str]:
     return moved + rest
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command_words(argv: list[str]) -> list[str]:
+    """``argv`` without its ``--arch`` option (wherever it stood): the subcommand first, if any."""
+    return [w for w in arch_first(argv) if not w.startswith("--arch=")]
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser of ``tcontact``: every subcommand's (None), or only ``only``'s filled in.
+
+    The others are listed with their help (:data:`SUBCOMMANDS`) but their modules are not
+    imported: a command loads only its own (``tcontact hertz`` 1.2 → 0.5 s, 2026-12-25). A name
+    that is no subcommand (``""``) fills in none, for ``tcontact --help`` or a mistyped command.
+    """
     parser = argparse.ArgumentParser(
         prog="tcontact",
         description="Wheel/rail normal contact: exact half-space grid solver, Hertz, strip methods.",
@@ -100,9 +110,11 @@ def build_parser() -> argparse.ArgumentParser:
         "($TCONTACT_ARCH)",
     )
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for name in SUBCOMMANDS:
-        module = importlib.import_module(f"{__name__}.{name}")
-        module.add_parser(subparsers)
+    for name, summary in SUBCOMMANDS.items():
+        if only is None or name == only:
+            importlib.import_module(f"{__name__}.{name}").add_parser(subparsers)
+        else:
+            subparsers.add_parser(name, help=summary)
     return parser
 
 
@@ -132,7 +144,7 @@ def starts_local_pool(argv: list[str]) -> bool:
     ``-h``/``--help``. Only a hint for :func:`console_main`: a wrong guess starts a forkserver
     early that no pool uses, or leaves the pool to start its own, and changes no result.
     """
-    words = [w for w in arch_first(argv) if not w.startswith("--arch=")]
+    words = command_words(argv)
     if not words or words[0] not in STUDY_COMMANDS or "-h" in words or "--help" in words:
         return False
     options = {w.split("=", 1)[0] for w in words[1:]}
@@ -166,8 +178,9 @@ def console_main() -> int:
 
 def run_command(argv: list[str] | None) -> int:
     """Parse ``argv`` (exit 2 on usage errors), run the subcommand, map tcontact's errors to exit statuses."""
-    parser = build_parser()
     argv = arch_first(join_negative_values(list(sys.argv[1:] if argv is None else argv)))
+    words = command_words(argv)
+    parser = build_parser(words[0] if words and words[0] in SUBCOMMANDS else "")
     args = parser.parse_args(argv)  # exits 2 on usage errors
     if args.arch:
         from ..backend import requested_arch

@@ -28,6 +28,7 @@ from ..sweep.paper import TABLE_1_METHODS, Table1Recorder, paper_study, table_1
 from ..sweep.store import write_rows_csv
 from ..units import parse_force, parse_length, parse_stress, parse_values
 from ..viz.recording import add_recording_arguments, recording_from_args
+from .commands import SUBCOMMANDS
 from .common import add_material_arguments, check_output_file, format_table, print_json
 
 SWEEP_METHODS = ("hertz", "strip", "kp", "kpec", "grid")
@@ -42,7 +43,7 @@ SWEEP_ONLY = {"--loads": "loads", "--shifts": "shifts", "--sweep-cell": "sweep_c
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "compare",
-        help="the paper's Tab. 1 (and with --sweep its S1002/UIC60 shift sweep): all methods vs grid",
+        help=SUBCOMMANDS["compare"],
         description=(
             "Hertz (exact, tabulated), strip, Kik–Piotrowski, KPEC and the grid solver side by side, "
             "with relative errors against the grid solution and exact Hertz. Bare numbers: mm, N, MPa."

@@ -19,11 +19,12 @@ import argparse
 
 from ..sweep.comparison import TABLE_1_COLUMNS
 from ..sweep.report import demo_plan, run_demo, write_report
+from .commands import SUBCOMMANDS
 from .common import format_table
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("demo", help="run the main study (Tab. 1 and S1002/UIC60) and write its report")
+    p = subparsers.add_parser("demo", help=SUBCOMMANDS["demo"])
     p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     p.add_argument("--shifts", default="-10:10:1", help="lateral shifts of the study, mm (default -10:10:1)")
     p.add_argument("--loads", default="60kN,100kN", help="wheel loads of the study (default 60kN,100kN)")

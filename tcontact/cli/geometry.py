@@ -29,6 +29,7 @@ from ..subsurface import (
 )
 from ..tangential.records import TANGENTIAL_COLUMNS, tangential_solutions
 from ..units import parse_quantity, parse_ratio, parse_values
+from .commands import SUBCOMMANDS
 from .common import failure_status, format_table, mark_unconverged, option, print_json
 from .outputs import patch_label, record_and_write_wheel_rail
 from .profile_options import add_profile_arguments, profiles_from_args
@@ -106,7 +107,7 @@ def installation_from(args: argparse.Namespace, shift: float = 0.0):
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "geometry",
-        help="wheel/rail contact points over lateral shifts",
+        help=SUBCOMMANDS["geometry"],
         description=(
             "Contact search of a wheel on an inclined rail: every local minimum of the vertical gap "
             "(second points with their clearance). Lengths in mm."

@@ -6,6 +6,7 @@ import argparse
 
 from ..normal.hertz import curvatures_from_radii, hertz_result
 from ..results import RESULT_COLUMNS, result_record
+from .commands import SUBCOMMANDS
 from .common import BARE_UNITS, add_material_arguments, contact_modulus, format_table, positive, print_json
 
 COLUMNS = [("method", "method", ""), *RESULT_COLUMNS[:6]]
@@ -14,7 +15,7 @@ COLUMNS = [("method", "method", ""), *RESULT_COLUMNS[:6]]
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "hertz",
-        help="Hertz contact ellipse (exact; --table adds the paper's tabulated variant)",
+        help=SUBCOMMANDS["hertz"],
         description=f"Hertz solution for the gap h = x²/(2 rx) + y²/(2 ry). Units: {BARE_UNITS}.",
     )
     p.add_argument("--rx", required=True, help="relative radius along x (rolling) in mm, e.g. 460 or 0.46m")

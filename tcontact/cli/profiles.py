@@ -17,6 +17,7 @@ import sys
 from ..errors import InvalidInputError
 from ..geometry.pair import smoothing_label
 from ..units import parse_length, parse_values
+from .commands import SUBCOMMANDS
 from .common import format_table, print_json
 from .geometry import add_wheel_rail_arguments, installation_from
 from .profile_options import profiles_from_args
@@ -40,7 +41,7 @@ COLUMNS = [
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "profiles",
-        help="a wheel/rail profile pair: contact points, Δr, conicity, curvature, smoothing",
+        help=SUBCOMMANDS["profiles"],
         description=(
             "Reads a wheel and a rail profile with their file options, reports the points, noise and "
             "smoothing, the contact points over the shifts with the lateral radii and their estimated "

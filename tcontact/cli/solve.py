@@ -36,6 +36,7 @@ from ..viz.recording import (
     problem_inputs,
     recording_from_args,
 )
+from .commands import SUBCOMMANDS
 from .common import (
     BARE_UNITS,
     add_material_arguments,
@@ -72,7 +73,7 @@ STRIP_METHODS = ("strip", "kp", "kpec")
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "solve",
-        help="solve a normal contact problem (grid solver by default)",
+        help=SUBCOMMANDS["solve"],
         description=(
             "Normal contact of the gap h = x²/(2 rx) + y²/(2 ry), or of a wheel on a rail "
             f"(--wheel/--rail/--shift). Units: {BARE_UNITS}; a suffix overrides (100kN, 0.1mm)."

@@ -24,6 +24,7 @@ from ..sweep.execute import run_study
 from ..sweep.recording import check_recordable
 from ..sweep.study import load_study, study_from_mapping
 from ..viz.recording import add_recording_arguments, recording_from_args
+from .commands import SUBCOMMANDS
 from .profile_options import add_profile_arguments, profile_overrides
 
 EXIT_CASES_FAILED = 5
@@ -33,7 +34,7 @@ EXIT_INTERRUPTED = 130
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "sweep",
-        help="run a parameter study (shifts, loads, profiles, methods) into a study folder",
+        help=SUBCOMMANDS["sweep"],
         description=(
             "A parameter study: the Cartesian product of the swept values. Ranges are start:stop:step "
             "(stop included), lists are comma separated; bare numbers are mm, N, MPa."

@@ -14,12 +14,13 @@ import sys
 from pathlib import Path
 
 from ..errors import InvalidInputError
+from .commands import SUBCOMMANDS
 
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "view",
-        help="open a rerun recording (.rrd) in the viewer",
+        help=SUBCOMMANDS["view"],
         description="Open a recording written with --rrd in the rerun viewer (rerun-sdk 0.41).",
     )
     p.add_argument("path", help="the .rrd file")

@@ -28,6 +28,7 @@ from ..tangential.wheelset import wheelset_creepages, wheelset_tangential_rows
 from ..units import parse_angle, parse_force, parse_length, parse_ratio
 from ..viz.profiles import log_wheelset_profiles
 from ..viz.recording import SolveRecorder, add_recording_arguments, recording_from_args
+from .commands import SUBCOMMANDS
 from .common import add_material_arguments, contact_modulus, format_table, materials_from, print_json
 from .outputs import add_output_arguments, check_output_arguments, write_outputs
 from .profile_options import add_profile_arguments, profiles_from_args
@@ -69,7 +70,7 @@ TOTAL_COLUMNS = [
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "wheelset",
-        help="both wheels of a wheelset at lateral displacement, yaw and roll (Manchester benchmark conventions)",
+        help=SUBCOMMANDS["wheelset"],
         description=(
             "Normal contact of both wheels of a wheelset: exact 3-D gap of the yawed, rolled wheels, "
             "each wheel pressed onto its own rail. Bare numbers: mm, N, MPa, rad."
