@@ -15,6 +15,8 @@ import multiprocessing
 import multiprocessing.context
 import multiprocessing.forkserver
 import os
+import signal
+import threading
 
 #: How a local pool starts its workers: "forkserver" or "spawn" (see :func:`pool_context`).
 START_METHOD = "forkserver"
@@ -95,12 +97,31 @@ def start_forkserver() -> bool:
     if START_METHOD != "forkserver":
         return False
     pool_context()
-    with worker_environment(os.cpu_count() or 1):
+    with worker_environment(os.cpu_count() or 1), sigint_ignored():
         multiprocessing.forkserver.ensure_running()
     return True
 
 
+@contextlib.contextmanager
+def sigint_ignored():
+    """Ignore SIGINT while processes are started (in the main thread), so that they inherit SIG_IGN.
+
+    A terminal's Ctrl-C reaches the whole process group; a pool's processes must leave it to
+    the driver, which stops them (a worker or a forkserver still importing that caught it
+    would print a traceback). Python keeps an inherited SIG_IGN for SIGINT, and so does
+    asyncio (Dask's nannies).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
 __all__ = [
-    "FORKSERVER_PRELOAD", "START_METHOD", "WORKER_ENVIRONMENT", "pool_context", "start_forkserver",
-    "threads_per_worker", "worker_environment",
+    "FORKSERVER_PRELOAD", "START_METHOD", "WORKER_ENVIRONMENT", "pool_context", "sigint_ignored",
+    "start_forkserver", "threads_per_worker", "worker_environment",
 ]

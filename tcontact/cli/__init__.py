@@ -171,7 +171,12 @@ def console_main() -> int:
         # The pool's forkserver imports the workers' modules while this process imports the
         # CLI's (``import tcontact`` loads nothing by itself, see ``tcontact.EXPORTS``).
         start_forkserver()
-    status = main()
+    try:
+        status = main()
+    except KeyboardInterrupt:
+        # Ctrl-C before the command ran (while its modules were imported): nothing was written.
+        print("tcontact: interrupted", file=sys.stderr)
+        status = EXIT_INTERRUPTED
     gc.freeze()
     return status
 

@@ -37,7 +37,7 @@ from pathlib import Path
 from ..casework.cases import STATUS_OK, Case, CaseResult, run_case, run_cases
 from ..casework.worker import init_local_worker
 from ..errors import InvalidInputError
-from ..local_pool import WORKER_ENVIRONMENT, pool_context, worker_environment
+from ..local_pool import WORKER_ENVIRONMENT, pool_context, sigint_ignored, worker_environment
 from .recording import check_recordable, record_study
 from .store import StudyStore
 from .study import Study
@@ -141,24 +141,6 @@ def placement_groups(cases: list[Case], workers: int) -> list[list[Case]]:
     return groups
 
 
-@contextlib.contextmanager
-def _sigint_ignored():
-    """Ignore SIGINT while worker processes are started, so they inherit SIG_IGN.
-
-    A terminal's Ctrl-C reaches the whole process group; the workers must leave it to the
-    driver, which stops them (and a worker that caught it would print a traceback).
-    Python keeps an inherited SIG_IGN for SIGINT, and so does asyncio (Dask's nannies).
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
-
-
 #: How often [s] a local pool's result loop looks whether Ctrl-C or SIGTERM arrived.
 INTERRUPT_POLL_S = 0.1
 class _LocalPool:
@@ -175,7 +157,7 @@ class _LocalPool:
 
     def results(self, chunks, interrupts: _InterruptFlag) -> Iterator[tuple[list[Case], list[CaseResult] | BaseException]]:
         # The pool starts its processes on the first submits (one per submit up to its size).
-        with _sigint_ignored():
+        with sigint_ignored():
             futures = {self.pool.submit(run_cases, chunk): chunk for chunk in chunks}
         pending = set(futures)
         # While the driver waits here (and stores what arrives), Ctrl-C only sets the flag,
@@ -266,7 +248,7 @@ class _Dask:
             self.description = f"Dask cluster at {scheduler} ({n} workers at start)"
         else:
             self.workers = workers
-            with _sigint_ignored():
+            with sigint_ignored():
                 self.cluster = _local_cluster(workers)
             self.client = Client(self.cluster)
             self.description = f"local Dask cluster, {workers} workers"
