@@ -53,12 +53,9 @@ between the two solutions. On a machine shared with other jobs the CPU ratio is 
 --rounds R runs both trees R times per row, alternating which goes first, and reports each
 tree's fastest round and the ratio of every round (the VM's speed drifts by tens of per cent
 within minutes: a single pair of children can land in different phases).
---backed-memory-mib M runs, right before each child, a process that writes M MiB and exits.
-On a virtual machine whose balloon driver reports free memory to the host (virtio-balloon free
-page reporting: free 2 MiB blocks are handed back and the host backs them again on the next
-touch), the first touch of a huge page costs far more than on a machine whose memory is in use;
-a block freed by that process is still backed for a moment, so the child's cold solve then
-runs as it would where the memory was not handed back. Default 0: the machine as it is.
+--backed-memory-mib M runs, right before each child, a process that writes M MiB and exits, so
+that the child's cold solve finds the VM's memory backed (benchmarks/backed_memory.py).
+Default 0: the machine as it is.
 """
 
 from __future__ import annotations
@@ -71,7 +68,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+import backed_memory
 import numpy as np
+from backed_memory import back_memory
 
 CHILD = r"""
 import inspect, json, resource, sys, time, warnings
@@ -189,17 +188,12 @@ def link_package_dirs(src: Path) -> None:
             link.symlink_to(Path("..") / name)
 
 
-#: The process of ``--backed-memory-mib``: writes the given MiB and exits.
-TOUCH = "import sys, numpy as np; np.ones(int(sys.argv[1]) << 17)"
-
-
 def run_child(case: str, n: str, repeat: int, src: str | None, out: Path, control: str = "load",
               one_core: bool = False, backed_mib: int = 0) -> dict:
     """One case of size ``n`` ("N" or "NXxNY") under ``control`` (load or approach) in a fresh
     process (against ``src`` when given; on one core with ``one_core``; right after a process that
     wrote ``backed_mib`` MiB where > 0); its record, or an 'error' entry."""
-    if backed_mib > 0:
-        subprocess.run([sys.executable, "-c", TOUCH, str(backed_mib)], check=True)
+    back_memory(backed_mib)
     env = dict(os.environ)
     if src:
         env["PYTHONPATH"] = src
@@ -254,13 +248,11 @@ def main() -> None:
     ap.add_argument("--baseline-src", help="source tree of the code to compare with, in the same run")
     ap.add_argument("--rounds", type=int, default=1,
                     help="run each tree this many times, alternating which goes first (default 1)")
-    ap.add_argument("--backed-memory-mib", type=int, default=0, metavar="M",
-                    help="before each child, run a process that writes M MiB (default 0: none; see the docstring)")
+    backed_memory.add_option(ap)
     args = ap.parse_args()
     if args.rounds < 1:
         ap.error(f"--rounds {args.rounds}: give a number of rounds >= 1")
-    if args.backed_memory_mib < 0:
-        ap.error(f"--backed-memory-mib {args.backed_memory_mib}: give a size in MiB >= 0")
+    backed_memory.checked(ap, args.backed_memory_mib)
     controls = args.controls.split(",")
     if not controls or any(c not in ("load", "approach") for c in controls):
         ap.error(f"--controls {args.controls!r}: give a comma list of load, approach")

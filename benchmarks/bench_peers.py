@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/bench_peers.py [--sizes 256,512,1024] [--all] [--quick]
         [--tol 1e-8] [--methods tcontact,numpy,tamaas,contactmechanics] [--repeat 1] [--timeout 3600]
+        [--backed-memory-mib M]
 
 The same discrete problem for every method (see benchmarks/peers.py): the Hertz gap of the
 460/300 case (and 300/300 with --all) at Q = 100 kN, two steel bodies, sampled on the cell
@@ -18,7 +19,9 @@ the process: on a machine shared with other jobs it moves less than the wall tim
 exact Hertz, peak RSS of the process and its rise during the solve, the time over tcontact's,
 and the distance of each solution from tcontact's (p_max, contact-cell count, max |Δp| / p_max):
 all must agree to AGREEMENT or the timings compare different problems (exit status 1).
---quick: one small size (128) of the 460/300 case.
+--quick: one small size (128) of the 460/300 case. --backed-memory-mib M: before every solve's
+process, whatever its method, a process writes M MiB, so that each finds the VM's memory backed
+(benchmarks/backed_memory.py; default 0, the machine as it is).
 """
 
 from __future__ import annotations
@@ -35,8 +38,10 @@ import tempfile
 import time
 from pathlib import Path
 
+import backed_memory
 import numpy as np
 import peers
+from backed_memory import back_memory
 
 from tcontact import hertz_exact
 
@@ -72,6 +77,7 @@ def run_worker(args: argparse.Namespace) -> None:
 
 def run_one(method: str, case: str, cells: int, args: argparse.Namespace) -> dict:
     """Solve in a fresh subprocess; returns its record plus the pressure, or an 'error' entry."""
+    back_memory(args.backed_memory_mib)
     with tempfile.TemporaryDirectory(prefix="bench_peers_") as tmp:
         cmd = [sys.executable, __file__, "--worker", method, "--case", case, "--cells", str(cells),
                "--tol", repr(args.tol), "--repeat", str(args.repeat), "--out", tmp]
@@ -174,12 +180,14 @@ def main() -> None:
     ap.add_argument("--methods", default=",".join(METHODS))
     ap.add_argument("--repeat", type=int, default=1, help="solves per process; the best time is reported")
     ap.add_argument("--timeout", type=float, default=3600.0, help="seconds per solve process")
+    backed_memory.add_option(ap)
     # Internal: one solve in a fresh process.
     ap.add_argument("--worker", choices=METHODS, help=argparse.SUPPRESS)
     ap.add_argument("--case", default="460/300", help=argparse.SUPPRESS)
     ap.add_argument("--cells", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    backed_memory.checked(ap, args.backed_memory_mib)
     if args.worker:
         run_worker(args)
         return

@@ -95,7 +95,7 @@ def test_worker_process_reports_time_memory_and_field(problem):
     """One solve through the benchmark's fresh-process path (numpy baseline: no JIT, fast)."""
     import bench_peers
 
-    args = Namespace(tol=1e-8, repeat=1, timeout=120.0)
+    args = Namespace(tol=1e-8, repeat=1, timeout=120.0, backed_memory_mib=0)
     rec = bench_peers.run_one("numpy", "460/300", 48, args)
     assert "error" not in rec, rec.get("error")
     assert rec["converged"] and rec["iterations"] > 0 and rec["times_s"][0] > 0.0
