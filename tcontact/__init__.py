@@ -47,32 +47,4 @@ def __dir__() -> list[str]:
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "STEEL",
-    "ApproachGap",
-    "CurvedGap",
-    "Gap",
-    "NormalProblem",
-    "ContactResult",
-    "Convergence",
-    "DomainTooSmallError",
-    "GridResolutionWarning",
-    "GridSettings",
-    "HertzSolution",
-    "InvalidInputError",
-    "Material",
-    "NoContactError",
-    "NotConvergedError",
-    "PatchSummary",
-    "PressureField",
-    "QuadraticGap",
-    "TContactError",
-    "Window",
-    "available_methods",
-    "combined_modulus",
-    "hertz_exact",
-    "hertz_tabulated",
-    "result_record",
-    "solve",
-    "solve_grid",
-]
+__all__ = list(EXPORTS)

@@ -171,12 +171,7 @@ def console_main() -> int:
         # The pool's forkserver imports the workers' modules while this process imports the
         # CLI's (``import tcontact`` loads nothing by itself, see ``tcontact.EXPORTS``).
         start_forkserver()
-    try:
-        status = main()
-    except KeyboardInterrupt:
-        # Ctrl-C before the command ran (while its modules were imported): nothing was written.
-        print("tcontact: interrupted", file=sys.stderr)
-        status = EXIT_INTERRUPTED
+    status = main()
     gc.freeze()
     return status
 
@@ -185,7 +180,10 @@ def run_command(argv: list[str] | None) -> int:
     """Parse ``argv`` (exit 2 on usage errors), run the subcommand, map tcontact's errors to exit statuses."""
     argv = arch_first(join_negative_values(list(sys.argv[1:] if argv is None else argv)))
     words = command_words(argv)
-    parser = build_parser(words[0] if words and words[0] in SUBCOMMANDS else "")
+    try:
+        parser = build_parser(words[0] if words and words[0] in SUBCOMMANDS else "")
+    except KeyboardInterrupt:  # Ctrl-C while the command's modules were imported: nothing written
+        return interrupted()
     args = parser.parse_args(argv)  # exits 2 on usage errors
     if args.arch:
         from ..backend import requested_arch
@@ -212,11 +210,16 @@ def run_command(argv: list[str] | None) -> int:
         error(exc)
         return EXIT_NOT_CONVERGED
     except KeyboardInterrupt:
-        print("tcontact: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return interrupted()
     except BrokenPipeError:
         quiet_stdout()
         return EXIT_BROKEN_PIPE
+
+
+def interrupted() -> int:
+    """Report a Ctrl-C on stderr; its exit status."""
+    print("tcontact: interrupted", file=sys.stderr)
+    return EXIT_INTERRUPTED
 
 
 def quiet_stdout() -> None:
