@@ -70,7 +70,6 @@ from pathlib import Path
 
 import backed_memory
 import numpy as np
-from backed_memory import back_memory
 
 CHILD = r"""
 import inspect, json, resource, sys, time, warnings
@@ -193,7 +192,7 @@ def run_child(case: str, n: str, repeat: int, src: str | None, out: Path, contro
     """One case of size ``n`` ("N" or "NXxNY") under ``control`` (load or approach) in a fresh
     process (against ``src`` when given; on one core with ``one_core``; right after a process that
     wrote ``backed_mib`` MiB where > 0); its record, or an 'error' entry."""
-    back_memory(backed_mib)
+    backed_memory.back_memory(backed_mib)
     env = dict(os.environ)
     if src:
         env["PYTHONPATH"] = src

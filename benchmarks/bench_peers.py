@@ -41,7 +41,6 @@ from pathlib import Path
 import backed_memory
 import numpy as np
 import peers
-from backed_memory import back_memory
 
 from tcontact import hertz_exact
 
@@ -77,7 +76,7 @@ def run_worker(args: argparse.Namespace) -> None:
 
 def run_one(method: str, case: str, cells: int, args: argparse.Namespace) -> dict:
     """Solve in a fresh subprocess; returns its record plus the pressure, or an 'error' entry."""
-    back_memory(args.backed_memory_mib)
+    backed_memory.back_memory(args.backed_memory_mib)
     with tempfile.TemporaryDirectory(prefix="bench_peers_") as tmp:
         cmd = [sys.executable, __file__, "--worker", method, "--case", case, "--cells", str(cells),
                "--tol", repr(args.tol), "--repeat", str(args.repeat), "--out", tmp]
