@@ -205,6 +205,48 @@ def test_atomic_write_never_leaves_a_partial_file(tmp_path, monkeypatch):
     assert StudyStore(tmp_path).done_ids() == {"abc"}
 
 
+def test_a_group_of_cases_flushes_its_fields_before_any_rows_exist(tmp_path, monkeypatch):
+    """The store's power-cut rule (tcontact.sweep.store): rows on the disk never without their fields.
+
+    Every flush is recorded with what exists at that moment: the fields of a group are flushed
+    before any row file of the group is written, and every row file has been passed to a flush
+    once the run of the store ends.
+    """
+    from tcontact.casework.cases import CaseResult
+    from tcontact.sweep import store as store_module
+
+    flushes = []
+
+    def record(paths):
+        paths = [Path(x) for x in paths]
+        flushes.append((paths, sorted(q.name for q in (tmp_path / "cases").glob("*.json"))))
+
+    monkeypatch.setattr(store_module, "flush_written", record)
+    field = {"p0_pressure_MPa": np.ones((2, 3))}
+    group = [CaseResult(f"case{i}", [{"case_id": f"case{i}", "method": "grid", "status": "ok"}], field) for i in range(3)]
+    with StudyStore(tmp_path).run({"name": "t"}) as store:
+        store.write_cases(group)
+        (fields_flushed, rows_then), *rest = flushes
+        assert sorted(q.name for q in fields_flushed) == ["case0.npz", "case1.npz", "case2.npz"]
+        assert rows_then == []  # no row file existed when the fields were flushed
+        store.write_cases([CaseResult("case3", [{"case_id": "case3", "method": "hertz", "status": "ok"}], {})])
+    flushed = {q.name for paths, _ in flushes for q in paths}
+    assert {f"case{i}.json" for i in range(4)} <= flushed
+    assert StudyStore(tmp_path).done_ids() == {f"case{i}" for i in range(4)}
+
+
+def test_flush_written_names_a_path_it_cannot_reach(tmp_path, monkeypatch):
+    from tcontact import files
+    from tcontact.files import flush_written
+
+    monkeypatch.setattr(files, "DURABLE", True)  # whatever TCONTACT_SWEEP_FSYNC says here
+
+    written = atomic_write_bytes(tmp_path / "a.json", b"[]", durable=False)
+    flush_written([written])  # a real file: no error
+    with pytest.raises(FileWriteError, match="no-such-folder"):
+        flush_written([tmp_path / "no-such-folder" / "b.json"])
+
+
 def test_resume_computes_only_missing_cases_and_failures_do_not_stop(tmp_path):
     small = quad_study(sweep={"rx": "300"})
     full = quad_study(grid={"max_iterations": 3})  # grid cases stop unconverged

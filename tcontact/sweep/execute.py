@@ -508,8 +508,8 @@ def _drain(runner, todo, store: StudyStore, report: StudyReport, bar: _Progress,
         if isinstance(outcome, BaseException):
             lost.append(chunk_)
             continue
+        store.write_cases(outcome)
         for result in outcome:
-            store.write_case(result)
             report.computed.append(result.case_id)
             if not _case_ok(result.rows):
                 report.failed.append(result.case_id)

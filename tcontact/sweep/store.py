@@ -13,6 +13,14 @@ Every file is written to a temporary name in the same folder and renamed into pl
 (``os.replace`` is atomic on POSIX), so a crash, a kill or Ctrl-C leaves either the old
 file, the new file or an ignored ``.tmp-*`` file — never a half-written result. The
 fields are stored before the rows, so a case counts as done only when both exist.
+
+Durability against a power cut is kept by groups (:meth:`StudyStore.write_cases`): the
+fields files of a group of finished cases are written, flushed to the disk together
+(:func:`tcontact.files.flush_written`), then their rows are written, and those reach the
+disk with the next group's flush or :meth:`StudyStore.flush` at the end of a run. A cut
+loses at most the rows of the last group, whose cases run again; it never leaves rows whose
+fields are missing. (A fsync of every file cost the 210-case study of
+``benchmarks/bench_small.py`` 0.35–0.65 s of the driver's wall time.)
 """
 
 from __future__ import annotations
@@ -31,7 +39,7 @@ import numpy as np
 
 from ..casework.cases import CaseResult
 from ..casework.columns import COLUMN_NAMES, COLUMNS
-from ..files import atomic_write_bytes
+from ..files import atomic_write_bytes, flush_written
 from .folder import (
     FolderLock,
     StudyFolderError,
@@ -110,6 +118,8 @@ class StudyStore:
         self.cases_dir = self.root / "cases"
         self.fields_dir = self.root / "fields"
         self.plots_dir = self.root / "plots"
+        #: Case files written by :meth:`write_cases` and not yet flushed to the disk.
+        self.unflushed: list[Path] = []
         if self.writable:
             for d in (self.root, self.cases_dir, self.fields_dir):
                 try:
@@ -131,7 +141,10 @@ class StudyStore:
             self._adopt(json.loads(json.dumps(definition)), overwrite)
             yield self
         finally:
-            lock.release()
+            try:
+                self.flush()
+            finally:
+                lock.release()
 
     def _adopt(self, definition: dict, overwrite: bool) -> None:
         """Check the stored definition against ``definition`` and store the new one."""
@@ -203,15 +216,34 @@ class StudyStore:
         return self.case_path(case_id).is_file()
 
     def write_case(self, result: CaseResult) -> None:
-        """Store one finished case: fields first, then its rows (the marker of a done case)."""
-        if result.fields:
-            sink = io.BytesIO()
-            np.savez_compressed(sink, **result.fields)
-            atomic_write_bytes(self.field_path(result.case_id), sink.getvalue())
-        # JSON, not Parquet, per case: 0.1 ms instead of ~5 ms for a one-row table; the types
-        # come back from the fixed schema when the table is built.
-        rows = [{k: _json_value(row.get(k)) for k in COLUMN_NAMES} for row in result.rows]
-        atomic_write_bytes(self.case_path(result.case_id), json.dumps(rows).encode())
+        """Store one finished case durably (:meth:`write_cases` of one, then :meth:`flush`)."""
+        self.write_cases([result])
+        self.flush()
+
+    def write_cases(self, results: Iterable[CaseResult]) -> None:
+        """Store finished cases: every fields file, one flush to the disk, then the rows (the marker of a done case).
+
+        The rows written here reach the disk at the next call's flush or at :meth:`flush`.
+        """
+        results = list(results)
+        fields_files = []
+        for result in results:
+            if result.fields:
+                sink = io.BytesIO()
+                np.savez_compressed(sink, **result.fields)
+                fields_files.append(atomic_write_bytes(self.field_path(result.case_id), sink.getvalue(), durable=False))
+        # Rows on the disk whose fields are not would be a done case without its fields.
+        self.flush(fields_files)
+        for result in results:
+            # JSON, not Parquet, per case: 0.1 ms instead of ~5 ms for a one-row table; the types
+            # come back from the fixed schema when the table is built.
+            rows = [{k: _json_value(row.get(k)) for k in COLUMN_NAMES} for row in result.rows]
+            self.unflushed.append(atomic_write_bytes(self.case_path(result.case_id), json.dumps(rows).encode(), durable=False))
+
+    def flush(self, written: Iterable[Path] = ()) -> None:
+        """Make ``written`` and every case file written since the last flush survive a power cut (:func:`flush_written`)."""
+        flush_written([*self.unflushed, *written])
+        self.unflushed = []
 
     def read_case(self, case_id: str) -> list[dict]:
         """The stored rows of one case."""
