@@ -118,16 +118,12 @@ def test_separate_wheel_and_rail_materials(capsys):
     assert same.rail_material is None and "rail_material" not in same.inputs()
 
 
-def test_sweep_prints_a_flag_for_untrusted_curvature_rows(tmp_path, capsys):
-    import pyarrow.parquet as pq
-
+def test_sweep_prints_a_flag_for_untrusted_curvature_rows(capsys):
     from tcontact.cli.sweep import print_curvature_flags
     from tcontact.sweep.store import rows_table
 
     rows = [{"method": "hertz", "curvature_trusted": False}, {"method": "grid", "curvature_trusted": False},
             {"method": "kp", "curvature_trusted": True}, {"method": "hertz", "curvature_trusted": None}]
-    path = tmp_path / "results.parquet"
-    pq.write_table(rows_table(rows), path)
-    print_curvature_flags(path)
+    print_curvature_flags(rows_table(rows))
     # Only the curvature-based row counts: grid uses the gap itself.
     assert "FLAGGED: 1 row(s) (hertz) rest on a profile curvature that is not trustworthy" in capsys.readouterr().err

@@ -3,6 +3,7 @@ failing cases, the local pool against this process, the ``tcontact sweep`` comma
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import os
 import signal
@@ -170,6 +171,35 @@ def test_study_columns_are_the_result_record_keys():
     from tcontact.sweep.store import rows_table
 
     assert set(rows_table([row]).column_names) >= set(names)
+
+
+def test_rows_table_is_pyarrows_table_of_the_same_columns_and_imports_no_pandas(tmp_path):
+    """rows_table (pyarrow's JSON reader) against pyarrow's own conversion of the same columns.
+
+    The rows hold every kind of value a case writes: numpy scalars, None, a NaN (stored as
+    null, as a case file stores it), booleans, missing keys (null) and an unknown key (dropped).
+    """
+    import pyarrow as pa
+
+    from tcontact.casework.columns import COLUMN_NAMES, COLUMNS
+    from tcontact.sweep.store import rows_table
+
+    res = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))
+    (row,) = res.rows
+    odd = {"case_id": "x", "method": "hertz", "status": "ok", "p_max_MPa": np.float64(math.nan),
+           "iterations": np.int64(7), "converged": np.bool_(True), "no_such_column": 1.0}
+    table = rows_table([row, odd])
+    plain = [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items()} for r in (row, odd)]
+    expected = pa.Table.from_pydict(
+        {name: [np.asarray(r.get(name)).item() if r.get(name) is not None else None for r in plain] for name in COLUMN_NAMES},
+        schema=pa.schema([(name, getattr(pa, kind)()) for name, kind in COLUMNS]),
+    )
+    assert table.equals(expected)
+    assert table.column("p_max_MPa")[1].as_py() is None and table.column("iterations")[1].as_py() == 7
+    assert rows_table([]).num_rows == 0 and rows_table([]).schema == expected.schema
+    # In a fresh interpreter (where pandas is installed: the bench extra brings it).
+    code = "import sys; from tcontact.sweep.store import rows_table; rows_table([{'case_id': 'a'}]); print('pandas' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip() == "False"
 
 
 def test_a_failing_case_is_recorded_not_raised():

@@ -18,7 +18,8 @@ from tcontact.viz.style import Y_LABEL
 
 from tcontact.casework.cases import CaseResult, input_columns
 from tcontact.results import ContactResult, PatchSummary, PressureField
-from tcontact.sweep.plots import DPI, METHOD_STYLE, study_figures, write_plots
+from tcontact.sweep.plot_files import HELPER_FROM, write_plots
+from tcontact.sweep.plots import DPI, METHOD_STYLE, figure_builders, render_pngs, study_figures
 from tcontact.sweep.store import StudyStore
 from tcontact.sweep.study import study_from_mapping
 
@@ -137,3 +138,26 @@ def test_written_pngs_have_the_figure_size(study_folder):
         image = imread(path)
         assert image.shape[:2] == (round(height), round(width)), path.name
         assert image[..., :3].std() > 0.05  # not a blank page
+
+
+def test_a_helper_process_renders_the_same_files(study_folder, monkeypatch):
+    """write_plots with a helper process (half the figures rendered there) writes the same PNG bytes."""
+    study, store, table = study_folder
+    alone = {p.name: p.read_bytes() for p in write_plots(table, study, store)}
+    assert len(alone) >= HELPER_FROM  # so that the helper is used below
+    for path in store.plots_dir.iterdir():
+        path.unlink()
+    from tcontact.sweep import plot_files
+
+    rendered_here = []
+
+    def recording(builders, names):
+        rendered_here.extend(names)
+        return render_pngs(builders, names)
+
+    monkeypatch.setattr(plot_files, "render_pngs", recording)  # in this process only: the helper imports its own
+    shared = {p.name: p.read_bytes() for p in write_plots(table, study, store, helper=True)}
+    assert list(shared) == list(alone) and shared == alone
+    # The helper rendered the second half of the figures: this process only the first.
+    names = list(figure_builders(table, study, store))  # with the hertz galleries, which have no fields to draw
+    assert len(names) > len(alone) and rendered_here == names[: len(names) - len(names) // 2]

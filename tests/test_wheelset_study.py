@@ -19,8 +19,8 @@ from tcontact.geometry.profiles import MM
 from tcontact.geometry.wheelset import WheelsetPosition, rigid_roll, solve_wheelset, wheelset_records
 from tcontact.materials import STEEL, combined_modulus
 from tcontact.normal.grid import GridSettings
-from tcontact.sweep import run_case, run_study, study_from_mapping
-from tcontact.sweep.plots import WHEELSET_PANELS, WHEELSET_X_LABEL, wheelset_figures
+from tcontact.sweep import StudyStore, run_case, run_study, study_from_mapping
+from tcontact.sweep.plots import WHEELSET_PANELS, WHEELSET_X_LABEL, study_figures
 
 CELL = "0.4mm"
 COMPARED = ("normal_force_N", "p_max_MPa", "area_mm2", "x_contact_mm", "y_contact_mm", "z_contact_mm",
@@ -64,7 +64,7 @@ def test_rows_equal_solve_wheelset(study_run):
 def test_plots_have_the_wheelset_axes(study_run, tmp_path):
     study, report = study_run
     assert (report.out_dir / "plots" / "wheelset.png").is_file()
-    figures = wheelset_figures(pq.read_table(report.out_dir / "results.parquet"), study)
+    figures = study_figures(pq.read_table(report.out_dir / "results.parquet"), study, StudyStore(report.out_dir))
     (fig,) = figures.values()
     axes = fig.axes
     assert [ax.get_ylabel() for ax in axes] == [label for _, label in WHEELSET_PANELS]

@@ -203,7 +203,7 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     print(f"results: {report.out_dir / 'results.parquet'}", file=sys.stderr)
-    print_curvature_flags(report.out_dir / "results.parquet")
+    print_curvature_flags(report.table)
     if report.interrupted:
         print("interrupted: run the same command again to compute the missing cases", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -213,24 +213,18 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_CASES_FAILED if report.failed_stored else 0
 
 
-def print_curvature_flags(path) -> None:
-    """Say on stderr how many rows rest on a curvature flagged as not trustworthy."""
-    import pyarrow as pa
-    import pyarrow.compute as pc
-    import pyarrow.parquet as pq
-
-    if not path.is_file():
+def print_curvature_flags(table) -> None:
+    """Say on stderr how many rows of the results ``table`` (pyarrow; None: none written) rest on a curvature flagged as not trustworthy."""
+    if table is None:
         return
     from ..geometry.trust import CURVATURE_METHODS
 
-    table = pq.read_table(path, columns=["method", "curvature_trusted"])
-    bad = pc.and_(pc.equal(table["curvature_trusted"], False),
-                  pc.is_in(table["method"], value_set=pa.array(sorted(CURVATURE_METHODS))))
-    methods = sorted(set(pc.filter(table["method"], bad).to_pylist()))
-    flagged = len(pc.filter(table["method"], bad))
+    # Python lists, not pyarrow.compute: its scalars make pyarrow import pandas (0.16 s).
+    rows = zip(table.column("method").to_pylist(), table.column("curvature_trusted").to_pylist())
+    flagged = [method for method, trusted in rows if trusted is False and method in CURVATURE_METHODS]
     if flagged:
         print(
-            f"FLAGGED: {flagged} row(s) ({', '.join(methods)}) rest on a profile curvature that is not "
+            f"FLAGGED: {len(flagged)} row(s) ({', '.join(sorted(set(flagged)))}) rest on a profile curvature that is not "
             "trustworthy (curvature_trusted = false; the warnings column says where); the grid and "
             "strip rows use the gap itself",
             file=sys.stderr,

@@ -437,7 +437,7 @@ def _run_in_store(store: StudyStore, study: Study, *, executor, processes, sched
     report.interrupted = report.interrupted or interrupts.received
     report.failed_stored = [c for c in ids if store.is_done(c) and not _case_ok(store.read_case(c))]
     if write_outputs:
-        _write_outputs(store, study, ids, report, recording)
+        _write_outputs(store, study, ids, report, recording, executor)
     report.wall_s = time.perf_counter() - start
     return report
 
@@ -522,16 +522,19 @@ def _drain(runner, todo, store: StudyStore, report: StudyReport, bar: _Progress,
     return lost
 
 
-def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: StudyReport, recording) -> None:
+def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: StudyReport, recording,
+                   executor: str) -> None:
     """results.parquet/csv, the plots and the recording of the stored cases."""
     try:
         with _interrupts_as_keyboard() as interrupts:
             report.table = store.write_tables(ids, csv=study.csv)
             if study.plots and store.writable:
                 # Imported here: matplotlib costs a driver that writes no plots 0.45 s of start.
-                from .plots import write_plots
+                from .plot_files import write_plots
 
-                write_plots(report.table, study, store)
+                # A helper process from the local pool's forkserver (running: the pool or the
+                # console program started it) renders half the figures.
+                write_plots(report.table, study, store, helper=executor == "local")
             record_study(report.table, study, store.root, recording)
         report.interrupted = report.interrupted or interrupts.received
     except KeyboardInterrupt:

@@ -29,9 +29,10 @@ maps use the colour map of :mod:`tcontact.viz.report` (:data:`PRESSURE_COLORMAP`
 
 from __future__ import annotations
 
+import functools
 import io
 import math
-from pathlib import Path
+from collections.abc import Callable
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -39,7 +40,10 @@ from matplotlib.figure import Figure
 from ..viz.style import PRESSURE_COLORMAP, X_LABEL, Y_LABEL
 from .comparison import main_patch_rows
 from .creep_plots import creep_force_figure, wheelset_creep_figure
-from .store import StudyStore, atomic_write_bytes
+from .store import StudyStore
+
+#: Builds one report figure when called; None where it has nothing to draw.
+FigureBuilder = Callable[[], "Figure | None"]
 
 #: Fixed colour and marker of each method in every study figure.
 METHOD_STYLE = {
@@ -301,46 +305,56 @@ def position_group_keys(positions) -> list[str]:
     return keys
 
 
-def wheelset_figures(table, study) -> dict[str, Figure]:
-    """The figures of a wheelset study: one per combination of load, wheel and rail."""
+def wheelset_figure_builders(table, study) -> dict[str, FigureBuilder]:
+    """The figures of a wheelset study, each built on call: one per combination of load, wheel and rail."""
     rows = [r for r in table.to_pylist() if r.get("status") == "ok" and r.get("side") is not None]
     keys = [k for k in ("load_N", "wheel", "rail") if k in study.swept()] + position_group_keys(study.positions)
     groups = list(dict.fromkeys(tuple(r[k] for k in keys) for r in rows))
-    figures = {}
+    builders: dict[str, FigureBuilder] = {}
     for group in groups:
         text = ", ".join(group_label(k, v) for k, v in zip(keys, group))
         title = study.name + (f", {text}" if keys else f", Q = {group_label('load_N', study.loads[0])} per wheel")
         name = "wheelset" + ("_" + _file_label(text) if keys else "") + ".png"
         group_rows = [r for r in rows if tuple(r[k] for k in keys) == group]
-        figures[name] = wheelset_figure(group_rows, title)
+        builders[name] = functools.partial(wheelset_figure, group_rows, title)
         if study.tangential is not None:
-            figures["creep_" + name] = wheelset_creep_figure(group_rows, title)
-    return figures
+            builders["creep_" + name] = functools.partial(wheelset_creep_figure, group_rows, title)
+    return builders
+
+
+def figure_builders(table, study, store: StudyStore) -> dict[str, FigureBuilder]:
+    """Every report figure of a study by file name, each built when called (None: nothing to draw).
+
+    Listing the figures is cheap and building each one costs about a quarter of a second
+    with its PNG, so a caller can divide the figures between processes
+    (:mod:`tcontact.sweep.plot_files`).
+    """
+    if study.kind == "wheelset":
+        return wheelset_figure_builders(table, study)
+    builders: dict[str, FigureBuilder] = {}
+    if study.tangential is not None:
+        builders["creep_force.png"] = functools.partial(creep_force_figure, table, study)
+    data = StudyPlotData(table, study)
+    if not data.rows:
+        return builders
+    for group in data.groups:
+        suffix = "_" + _file_label(data.group_text(group)) if data.group_keys else ""
+        builders[f"axes_pmax{suffix}.png"] = functools.partial(axes_pmax_figure, data, group)
+        for method in data.methods:
+            builders[f"patches_{_file_label(method)}{suffix}.png"] = functools.partial(
+                gallery_figure, data, store, method, group
+            )
+    builders["area_force.png"] = functools.partial(panels_figure, data, AREA_FORCE)
+    if any(r.get("von_mises_max_MPa") is not None for r in data.rows):
+        builders["subsurface.png"] = functools.partial(subsurface_figure, data, study.subsurface)
+    builders["diagnostics.png"] = functools.partial(panels_figure, data, DIAGNOSTICS, ": solver diagnostics")
+    return builders
 
 
 def study_figures(table, study, store: StudyStore) -> dict[str, Figure]:
     """Every report figure of a study: file name -> matplotlib Figure (nothing saved)."""
-    if study.kind == "wheelset":
-        return wheelset_figures(table, study)
-    figures: dict[str, Figure] = {}
-    creep = creep_force_figure(table, study) if study.tangential is not None else None
-    if creep is not None:
-        figures["creep_force.png"] = creep
-    data = StudyPlotData(table, study)
-    if not data.rows:
-        return figures
-    for group in data.groups:
-        suffix = "_" + _file_label(data.group_text(group)) if data.group_keys else ""
-        figures[f"axes_pmax{suffix}.png"] = axes_pmax_figure(data, group)
-        for method in data.methods:
-            fig = gallery_figure(data, store, method, group)
-            if fig is not None:
-                figures[f"patches_{_file_label(method)}{suffix}.png"] = fig
-    figures["area_force.png"] = panels_figure(data, AREA_FORCE)
-    if any(r.get("von_mises_max_MPa") is not None for r in data.rows):
-        figures["subsurface.png"] = subsurface_figure(data, study.subsurface)
-    figures["diagnostics.png"] = panels_figure(data, DIAGNOSTICS, ": solver diagnostics")
-    return figures
+    figures = {name: build() for name, build in figure_builders(table, study, store).items()}
+    return {name: fig for name, fig in figures.items() if fig is not None}
 
 
 def png_bytes(fig: Figure) -> bytes:
@@ -349,11 +363,11 @@ def png_bytes(fig: Figure) -> bytes:
     return sink.getvalue()
 
 
-def write_plots(table, study, store: StudyStore) -> list[Path]:
-    """Write :func:`study_figures` into ``store.plots_dir``; returns the files written."""
-    written = []
-    for name, fig in study_figures(table, study, store).items():
-        path = store.plots_dir / name
-        atomic_write_bytes(path, png_bytes(fig))
-        written.append(path)
-    return written
+def render_pngs(builders: dict[str, FigureBuilder], names) -> dict[str, bytes]:
+    """PNG bytes of the figures ``names`` of ``builders`` (:func:`figure_builders`), those with something to draw."""
+    pngs = {}
+    for name in names:
+        fig = builders[name]()
+        if fig is not None:
+            pngs[name] = png_bytes(fig)
+    return pngs

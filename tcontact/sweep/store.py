@@ -62,11 +62,28 @@ def _schema():
 
 
 def rows_table(rows: list[dict]):
-    """A pyarrow Table of ``rows`` in the fixed :data:`COLUMNS` schema (unknown keys dropped)."""
-    import pyarrow as pa
+    """A pyarrow Table of ``rows`` in the fixed :data:`COLUMNS` schema (unknown keys dropped, non-finite floats null).
 
-    data = {name: [row.get(name) for row in rows] for name in COLUMN_NAMES}
-    return pa.Table.from_pydict(data, schema=_schema())
+    Built by pyarrow's JSON reader from one line per row (:func:`json_row`): pyarrow's
+    conversion of Python lists (``Table.from_pydict``, ``pa.array``) imports pandas wherever it
+    is installed, 0.16–0.17 s at the end of every study here (the bench extra brings pandas),
+    and its JSON reader does not (the same table: ``tests/test_sweep.py``).
+    """
+    import pyarrow.json as pajson
+
+    schema = _schema()
+    if not rows:
+        return schema.empty_table()
+    lines = [json.dumps(json_row(row)).encode() for row in rows]
+    # A block must hold whole lines; rows are a few kB.
+    read = pajson.ReadOptions(block_size=max(1 << 20, 2 * max(map(len, lines))))
+    parse = pajson.ParseOptions(explicit_schema=schema, unexpected_field_behavior="ignore")
+    return pajson.read_json(io.BytesIO(b"\n".join(lines)), read_options=read, parse_options=parse)
+
+
+def json_row(row: dict) -> dict:
+    """The columns of ``row`` (:data:`COLUMN_NAMES`, missing ones null) as plain JSON values."""
+    return {k: _json_value(row.get(k)) for k in COLUMN_NAMES}
 
 
 def _json_value(value):
@@ -237,7 +254,7 @@ class StudyStore:
         for result in results:
             # JSON, not Parquet, per case: 0.1 ms instead of ~5 ms for a one-row table; the types
             # come back from the fixed schema when the table is built.
-            rows = [{k: _json_value(row.get(k)) for k in COLUMN_NAMES} for row in result.rows]
+            rows = [json_row(row) for row in result.rows]
             self.unflushed.append(atomic_write_bytes(self.case_path(result.case_id), json.dumps(rows).encode(), durable=False))
 
     def flush(self, written: Iterable[Path] = ()) -> None:
