@@ -1,6 +1,6 @@
 """Report plots of a study against its swept parameter (matplotlib, no pyplot, PNG).
 
-Written into ``plots/`` of the study folder (atomically, like everything there):
+Written into ``plots/`` of the study folder by :mod:`tcontact.sweep.plot_files` (atomically, like everything there):
 
 * ``axes_pmax[_<group>].png``: the paper's Figs. 18–21 — full axis lengths 2a (rolling
   direction x), 2b (lateral y) and p_max against the swept parameter, one figure per
