@@ -95,8 +95,9 @@ def flush_written(paths: Iterable[str | os.PathLike]) -> None:
 
     On Linux one ``syncfs`` of the file system that holds them (a study's cases lie in one
     folder tree: measured 1.8–3 ms for 20 files against 6–11 ms for an fsync of each), else
-    an fsync of each file and of each folder. Nothing where :data:`DURABLE` is off. An I/O
-    error raises :class:`FileWriteError` naming the path.
+    an fsync of each file and of each folder (``syncfs`` also waits for other writers' unflushed
+    data on that file system). Nothing where :data:`DURABLE` is off. An I/O error raises
+    :class:`FileWriteError` naming the path.
     """
     paths = [Path(p) for p in paths]
     if not paths or not DURABLE:
