@@ -62,6 +62,10 @@ def ensure_initialized(arch: str | None = None) -> str:
         return name
     cache_dir = os.environ.get("TCONTACT_CACHE_DIR")
     kwargs = {"offline_cache": True}
+    # ti.init starts a thread that posts an id to metadata.taichi.graphics once a day (its
+    # version check, taichi/_version_check.py): not from a contact solver. TI_SKIP_VERSION_CHECK=OFF
+    # set by the user keeps it.
+    os.environ.setdefault("TI_SKIP_VERSION_CHECK", "ON")
     if cache_dir:
         kwargs["offline_cache_file_path"] = cache_dir
     # ti.init prints "[Taichi] Starting on arch=..." unconditionally: keep stdout for results

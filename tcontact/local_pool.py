@@ -109,7 +109,8 @@ def sigint_ignored():
     A terminal's Ctrl-C reaches the whole process group; a pool's processes must leave it to
     the driver, which stops them (a worker or a forkserver still importing that caught it
     would print a traceback). Python keeps an inherited SIG_IGN for SIGINT, and so does
-    asyncio (Dask's nannies).
+    asyncio (Dask's nannies). A Ctrl-C meanwhile is lost to this process too: keep the
+    window short (:func:`processes_starting`).
     """
     if threading.current_thread() is not threading.main_thread():
         yield
@@ -121,7 +122,24 @@ def sigint_ignored():
         signal.signal(signal.SIGINT, old)
 
 
+@contextlib.contextmanager
+def processes_starting():
+    """Around the start of a local pool's (or a helper's) processes: they take no Ctrl-C, and this process loses none.
+
+    With the forkserver (:data:`START_METHOD`): :func:`start_forkserver`, which ignores
+    SIGINT only while it spawns the forkserver, and nothing more, since every process forked
+    from it inherits its SIG_IGN; starting one waits for the forkserver's imports (up to
+    about half a second), and under :func:`sigint_ignored` a Ctrl-C then was lost, the study
+    running to its end (2026-12-25). Spawned processes: :func:`sigint_ignored` for the while.
+    """
+    if start_forkserver():
+        yield
+        return
+    with sigint_ignored():
+        yield
+
+
 __all__ = [
-    "FORKSERVER_PRELOAD", "START_METHOD", "WORKER_ENVIRONMENT", "pool_context", "sigint_ignored",
+    "FORKSERVER_PRELOAD", "START_METHOD", "WORKER_ENVIRONMENT", "pool_context", "processes_starting", "sigint_ignored",
     "start_forkserver", "threads_per_worker", "worker_environment",
 ]

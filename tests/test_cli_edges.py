@@ -176,3 +176,83 @@ def test_output_files_are_written_whole_or_not_at_all(tmp_path, monkeypatch):
         atomic_write_text(check_output_file(str(tmp_path / "new.csv"), "--csv"), "x")
     assert str(tmp_path / "new.csv") in str(info.value)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["sub"]  # neither the file nor a temporary
+
+
+def test_a_ctrl_c_inside_code_that_swallows_it_is_delivered_after_the_deferral():
+    """tcontact.interrupts.sigint_deferred: a SIGINT inside a bare ``except:`` (as in Taichi's import) is not lost."""
+    import os
+    import signal
+
+    from tcontact.interrupts import sigint_deferred
+
+    def swallowing():
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):  # bytecodes: where Python would raise KeyboardInterrupt
+                pass
+        except:  # noqa: E722 - the pattern of the third-party code this guards against
+            pass
+
+    swallowing()  # the control case: without the deferral the Ctrl-C is lost, nothing is raised
+    reached_the_end = False
+    with pytest.raises(KeyboardInterrupt):
+        with sigint_deferred():
+            swallowing()
+            reached_the_end = True
+    assert reached_the_end  # held back while the block ran, raised at its end
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with sigint_deferred():  # an ignored Ctrl-C stays ignored
+            swallowing()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_a_ctrl_c_swallowed_during_the_commands_imports_still_interrupts_it(tmp_path):
+    """A SIGINT that arrives inside a bare ``except:`` while ``tcontact hertz`` imports its modules: exit 130, no output.
+
+    The import hook sends the signal when ``tcontact.normal.hertz`` is imported and swallows
+    whatever that raises, as Taichi's import does; without the CLI's deferral the command ran
+    to its end (exit 0, the result printed).
+    """
+    import subprocess
+    import sys
+
+    code = (
+        "import builtins, os, signal, sys\n"
+        "real = builtins.__import__\n"
+        "def hook(name, *args, **kwargs):\n"
+        "    if name.endswith('normal.hertz') and 'tcontact.normal.hertz' not in sys.modules:\n"
+        "        try:\n"
+        "            os.kill(os.getpid(), signal.SIGINT)\n"
+        "            for _ in range(1000): pass\n"
+        "        except:\n"
+        "            pass\n"
+        "    return real(name, *args, **kwargs)\n"
+        "builtins.__import__ = hook\n"
+        "from tcontact.cli import console_main\n"
+        "sys.argv = ['tcontact', 'hertz', '--rx', '300', '--ry', '300', '--load', '100kN']\n"
+        "sys.exit(console_main())\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert out.returncode == 130, out.stderr
+    assert out.stderr.strip() == "tcontact: interrupted" and out.stdout == ""
+
+
+def test_taichi_starts_no_version_check_thread():
+    """ensure_initialized turns off Taichi's daily version check (a thread posting to metadata.taichi.graphics)."""
+    import subprocess
+    import sys
+
+    # Every thread started during ti.init is recorded by its target's name (Taichi starts its
+    # check, try_check_version, at every init unless TI_SKIP_VERSION_CHECK is ON).
+    code = (
+        "import os, threading; os.environ.pop('TI_SKIP_VERSION_CHECK', None)\n"
+        "started = []; start = threading.Thread.start\n"
+        "def recording(self): started.append(getattr(self, '_target', None).__name__); start(self)\n"
+        "threading.Thread.start = recording\n"
+        "from tcontact.backend import ensure_initialized; ensure_initialized('cpu')\n"
+        "print([name for name in started if 'check_version' in name])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    assert out.stdout.strip() == "[]"

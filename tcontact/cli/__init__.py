@@ -19,6 +19,7 @@ import sys
 import warnings
 
 from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, NotConvergedError, UsageError
+from ..interrupts import sigint_deferred
 from ..local_pool import start_forkserver
 from .commands import SUBCOMMANDS
 
@@ -170,7 +171,10 @@ def console_main() -> int:
     if starts_local_pool(sys.argv[1:]):
         # The pool's forkserver imports the workers' modules while this process imports the
         # CLI's (``import tcontact`` loads nothing by itself, see ``tcontact.EXPORTS``).
-        start_forkserver()
+        try:
+            start_forkserver()
+        except KeyboardInterrupt:  # a Ctrl-C kept while the forkserver started: nothing written
+            return interrupted()
     status = main()
     gc.freeze()
     return status
@@ -181,8 +185,12 @@ def run_command(argv: list[str] | None) -> int:
     argv = arch_first(join_negative_values(list(sys.argv[1:] if argv is None else argv)))
     words = command_words(argv)
     try:
-        parser = build_parser(words[0] if words and words[0] in SUBCOMMANDS else "")
-    except KeyboardInterrupt:  # Ctrl-C while the command's modules were imported: nothing written
+        # Ctrl-C while the command's modules are imported: nothing written. It is held back
+        # until they are (tcontact.interrupts: bare ``except:`` clauses in Taichi's and other
+        # imports would swallow it, and the command would run on).
+        with sigint_deferred():
+            parser = build_parser(words[0] if words and words[0] in SUBCOMMANDS else "")
+    except KeyboardInterrupt:
         return interrupted()
     args = parser.parse_args(argv)  # exits 2 on usage errors
     if args.arch:

@@ -37,7 +37,7 @@ from pathlib import Path
 from ..casework.cases import STATUS_OK, Case, CaseResult, run_case, run_cases
 from ..casework.worker import init_local_worker
 from ..errors import InvalidInputError
-from ..local_pool import WORKER_ENVIRONMENT, pool_context, sigint_ignored, worker_environment
+from ..local_pool import WORKER_ENVIRONMENT, pool_context, processes_starting, sigint_ignored, worker_environment
 from .recording import check_recordable, record_study
 from .store import StudyStore
 from .study import Study
@@ -157,7 +157,7 @@ class _LocalPool:
 
     def results(self, chunks, interrupts: _InterruptFlag) -> Iterator[tuple[list[Case], list[CaseResult] | BaseException]]:
         # The pool starts its processes on the first submits (one per submit up to its size).
-        with sigint_ignored():
+        with processes_starting():
             futures = {self.pool.submit(run_cases, chunk): chunk for chunk in chunks}
         pending = set(futures)
         # While the driver waits here (and stores what arrives), Ctrl-C only sets the flag,

@@ -20,7 +20,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from ..files import atomic_write_bytes
-from ..local_pool import pool_context, sigint_ignored
+from ..local_pool import pool_context, processes_starting
 from .plots import figure_builders, render_pngs
 from .store import StudyStore
 
@@ -59,7 +59,7 @@ def _helper_process(table, study, root: Path, names: list[str]) -> Iterator[Call
     context = pool_context()
     receiver, sender = context.Pipe(duplex=False)
     process = context.Process(target=_render_and_send, args=(sender, table, study, str(root), names), daemon=True)
-    with sigint_ignored():  # Ctrl-C reaches this process, which stops the helper
+    with processes_starting():  # Ctrl-C reaches this process, which stops the helper
         process.start()
     sender.close()
 
