@@ -161,3 +161,26 @@ def test_a_helper_process_renders_the_same_files(study_folder, monkeypatch):
     # The helper rendered the second half of the figures: this process only the first.
     names = list(figure_builders(table, study, store))  # with the hertz galleries, which have no fields to draw
     assert len(names) > len(alone) and rendered_here == names[: len(names) - len(names) // 2]
+
+
+def test_figures_are_written_when_no_helper_process_can_start(study_folder, monkeypatch):
+    """A helper that cannot be started (OSError, e.g. a process limit) leaves every figure to this process."""
+    study, store, table = study_folder
+    from tcontact.sweep import plot_files
+
+    class NoProcesses:
+        def __init__(self, context):
+            self.context = context
+
+        def Pipe(self, duplex):  # noqa: N802 - multiprocessing's name
+            return self.context.Pipe(duplex=duplex)
+
+        def Process(self, **kwargs):  # noqa: N802 - multiprocessing's name
+            process = self.context.Process(**kwargs)
+            process.start = lambda: (_ for _ in ()).throw(OSError(11, "Resource temporarily unavailable"))
+            return process
+
+    real_context = plot_files.pool_context()
+    monkeypatch.setattr(plot_files, "pool_context", lambda: NoProcesses(real_context))
+    written = write_plots(table, study, store, helper=True)
+    assert {p.name for p in written} == set(study_figures(table, study, store))

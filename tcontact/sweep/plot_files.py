@@ -59,9 +59,15 @@ def _helper_process(table, study, root: Path, names: list[str]) -> Iterator[Call
     context = pool_context()
     receiver, sender = context.Pipe(duplex=False)
     process = context.Process(target=_render_and_send, args=(sender, table, study, str(root), names), daemon=True)
-    with processes_starting():  # Ctrl-C reaches this process, which stops the helper
-        process.start()
-    sender.close()
+    try:
+        with processes_starting():  # Ctrl-C reaches this process, which stops the helper
+            process.start()
+    except OSError:  # no process to be had (a limit of the machine): this process renders them all
+        receiver.close()
+        yield lambda: None
+        return
+    finally:
+        sender.close()
 
     def result() -> dict | None:
         try:
