@@ -18,6 +18,8 @@ import os
 import signal
 import threading
 
+from .interrupts import sigint_deferred
+
 #: How a local pool starts its workers: "forkserver" or "spawn" (see :func:`pool_context`).
 START_METHOD = "forkserver"
 #: What the forkserver imports once, before it forks the workers: the driver's main module
@@ -130,10 +132,16 @@ def processes_starting():
     SIGINT only while it spawns the forkserver, and nothing more, since every process forked
     from it inherits its SIG_IGN; starting one waits for the forkserver's imports (up to
     about half a second), and under :func:`sigint_ignored` a Ctrl-C then was lost, the study
-    running to its end (2026-12-25). Spawned processes: :func:`sigint_ignored` for the while.
+    running to its end (2026-12-25); a Ctrl-C meanwhile is delivered once the processes have
+    started (:func:`tcontact.interrupts.sigint_deferred`). Spawned processes:
+    :func:`sigint_ignored` for the while.
     """
     if start_forkserver():
-        yield
+        # A Ctrl-C while a process is being started is held back until it is: one that struck
+        # while its pickled state was written to the forkserver left the new process a
+        # truncated pickle and a traceback on stderr (seen once in 24 Ctrl-Cs during a study's plots).
+        with sigint_deferred():
+            yield
         return
     with sigint_ignored():
         yield
