@@ -179,33 +179,39 @@ def test_output_files_are_written_whole_or_not_at_all(tmp_path, monkeypatch):
 
 
 def test_a_ctrl_c_inside_code_that_swallows_it_is_delivered_after_the_deferral():
-    """tcontact.interrupts.sigint_deferred: a SIGINT inside a bare ``except:`` (as in Taichi's import) is not lost."""
-    import os
-    import signal
+    """tcontact.interrupts.sigint_deferred: a SIGINT inside a bare ``except:`` (as in Taichi's import) is not lost.
 
-    from tcontact.interrupts import sigint_deferred
+    In a child interpreter (a stray KeyboardInterrupt must not reach pytest): without the
+    deferral the signal is swallowed; with it, the block runs to its end and then raises; under
+    SIG_IGN nothing is raised.
+    """
+    import subprocess
+    import sys
 
-    def swallowing():
-        try:
-            os.kill(os.getpid(), signal.SIGINT)
-            for _ in range(1000):  # bytecodes: where Python would raise KeyboardInterrupt
-                pass
-        except:  # noqa: E722 - the pattern of the third-party code this guards against
-            pass
-
-    swallowing()  # the control case: without the deferral the Ctrl-C is lost, nothing is raised
-    reached_the_end = False
-    with pytest.raises(KeyboardInterrupt):
-        with sigint_deferred():
-            swallowing()
-            reached_the_end = True
-    assert reached_the_end  # held back while the block ran, raised at its end
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        with sigint_deferred():  # an ignored Ctrl-C stays ignored
-            swallowing()
-    finally:
-        signal.signal(signal.SIGINT, previous)
+    code = (
+        "import os, signal\n"
+        "from tcontact.interrupts import sigint_deferred\n"
+        "def swallowing():\n"
+        "    try:\n"
+        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        "        for _ in range(1000): pass\n"
+        "    except:\n"
+        "        pass\n"
+        "swallowing(); print('lost without the deferral')\n"
+        "ended = False\n"
+        "try:\n"
+        "    with sigint_deferred():\n"
+        "        swallowing(); ended = True\n"
+        "except KeyboardInterrupt:\n"
+        "    print('raised after the block' if ended else 'raised inside the block')\n"
+        "signal.signal(signal.SIGINT, signal.SIG_IGN)\n"
+        "with sigint_deferred():\n"
+        "    swallowing()\n"
+        "print('ignored stays ignored')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[:3] == ["lost without the deferral", "raised after the block", "ignored stays ignored"]
 
 
 def test_a_ctrl_c_swallowed_during_the_commands_imports_still_interrupts_it(tmp_path):
