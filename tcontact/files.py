@@ -93,17 +93,20 @@ _SYNCFS = _linux_syncfs()
 def flush_written(paths: Iterable[str | os.PathLike]) -> None:
     """Make the files ``paths`` (written with ``durable=False``) and their renames survive a power cut.
 
-    On Linux one ``syncfs`` of the file system that holds them (a study's cases lie in one
-    folder tree: measured 1.8–3 ms for 20 files against 6–11 ms for an fsync of each), else
-    an fsync of each file and of each folder (``syncfs`` also waits for other writers' unflushed
-    data on that file system). Nothing where :data:`DURABLE` is off. An I/O error raises
+    On Linux one ``syncfs`` of each file system that holds them (a study's folder tree is
+    usually on one; measured 1.8–3 ms for 20 files against 6–11 ms for an fsync of each; it also
+    waits for what other writers left unflushed there), elsewhere an fsync of each file and of
+    each folder. Nothing where :data:`DURABLE` is off. An I/O error raises
     :class:`FileWriteError` naming the path.
     """
     paths = [Path(p) for p in paths]
     if not paths or not DURABLE:
         return
     if _SYNCFS is not None:
-        _sync_file_system(paths[0].parent)
+        # One syncfs per file system the files lie on (a study's folders may be links to other disks).
+        folders = list(dict.fromkeys(p.parent for p in paths))
+        for folder in {_device(folder): folder for folder in folders}.values():
+            _sync_file_system(folder)
         return
     for path in [*paths, *dict.fromkeys(p.parent for p in paths)]:
         if path.is_dir() and os.name == "nt":
@@ -116,6 +119,14 @@ def flush_written(paths: Iterable[str | os.PathLike]) -> None:
                 os.close(fd)
         except OSError as exc:
             raise FileWriteError(f"cannot make {path} durable: {exc.strerror or exc}") from exc
+
+
+def _device(folder: Path) -> int:
+    """The file system (``st_dev``) of ``folder``; FileWriteError naming it if it cannot be reached."""
+    try:
+        return os.stat(folder).st_dev
+    except OSError as exc:
+        raise FileWriteError(f"cannot make {folder} durable: {exc.strerror or exc}") from exc
 
 
 def _sync_file_system(folder: Path) -> None:
