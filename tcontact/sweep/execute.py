@@ -437,7 +437,8 @@ def _run_in_store(store: StudyStore, study: Study, *, executor, processes, sched
     report.interrupted = report.interrupted or interrupts.received
     report.failed_stored = [c for c in ids if store.is_done(c) and not _case_ok(store.read_case(c))]
     if write_outputs:
-        _write_outputs(store, study, ids, report, recording, executor)
+        # The figures in two processes where the study ran on a local pool of more than one.
+        _write_outputs(store, study, ids, report, recording, executor == "local" and processes != 1)
     report.wall_s = time.perf_counter() - start
     return report
 
@@ -523,7 +524,7 @@ def _drain(runner, todo, store: StudyStore, report: StudyReport, bar: _Progress,
 
 
 def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: StudyReport, recording,
-                   executor: str) -> None:
+                   plot_helper: bool) -> None:
     """results.parquet/csv, the plots and the recording of the stored cases."""
     try:
         with _interrupts_as_keyboard() as interrupts:
@@ -534,7 +535,7 @@ def _write_outputs(store: StudyStore, study: Study, ids: list[str], report: Stud
 
                 # A helper process from the local pool's forkserver (running: the pool or the
                 # console program started it) renders half the figures.
-                write_plots(report.table, study, store, helper=executor == "local")
+                write_plots(report.table, study, store, helper=plot_helper)
             record_study(report.table, study, store.root, recording)
         report.interrupted = report.interrupted or interrupts.received
     except KeyboardInterrupt:
