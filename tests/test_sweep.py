@@ -177,7 +177,8 @@ def test_rows_table_is_pyarrows_table_of_the_same_columns_and_imports_no_pandas(
     """rows_table (pyarrow's JSON reader) against pyarrow's own conversion of the same columns.
 
     The rows hold every kind of value a case writes: numpy scalars, None, a NaN (stored as
-    null, as a case file stores it), booleans, missing keys (null) and an unknown key (dropped).
+    null, as a case file stores it), booleans, an integral float in an integer column, missing
+    keys (null) and an unknown key (dropped).
     """
     import pyarrow as pa
 
@@ -187,7 +188,7 @@ def test_rows_table_is_pyarrows_table_of_the_same_columns_and_imports_no_pandas(
     res = run_case(Case(method="grid", load=1e5, rx=0.3, ry=0.3, grid=GridSpec(cells=32)))
     (row,) = res.rows
     odd = {"case_id": "x", "method": "hertz", "status": "ok", "p_max_MPa": np.float64(math.nan),
-           "iterations": np.int64(7), "converged": np.bool_(True), "no_such_column": 1.0}
+           "iterations": np.int64(7), "patch": np.float64(1.0), "converged": np.bool_(True), "no_such_column": 1.0}
     table = rows_table([row, odd])
     plain = [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items()} for r in (row, odd)]
     expected = pa.Table.from_pydict(
@@ -196,6 +197,7 @@ def test_rows_table_is_pyarrows_table_of_the_same_columns_and_imports_no_pandas(
     )
     assert table.equals(expected)
     assert table.column("p_max_MPa")[1].as_py() is None and table.column("iterations")[1].as_py() == 7
+    assert table.column("patch")[1].as_py() == 1  # an integral float in an integer column
     assert rows_table([]).num_rows == 0 and rows_table([]).schema == expected.schema
     # In a fresh interpreter (where pandas is installed: the bench extra brings it).
     code = "import sys; from tcontact.sweep.store import rows_table; rows_table([{'case_id': 'a'}]); print('pandas' in sys.modules)"

@@ -81,9 +81,20 @@ def rows_table(rows: list[dict]):
     return pajson.read_json(io.BytesIO(b"\n".join(lines)), read_options=read, parse_options=parse)
 
 
+#: Columns of integers: a float of an integral value there (7.0, a count computed in floats) is
+#: stored as the integer, which pyarrow's JSON reader requires (``Table.from_pydict`` took it).
+INTEGER_COLUMNS = frozenset(name for name, kind in COLUMNS if kind == "int64")
+
+
 def json_row(row: dict) -> dict:
     """The columns of ``row`` (:data:`COLUMN_NAMES`, missing ones null) as plain JSON values."""
-    return {k: _json_value(row.get(k)) for k in COLUMN_NAMES}
+    out = {}
+    for name in COLUMN_NAMES:
+        value = _json_value(row.get(name))
+        if name in INTEGER_COLUMNS and isinstance(value, float) and value.is_integer():
+            value = int(value)
+        out[name] = value
+    return out
 
 
 def _json_value(value):
