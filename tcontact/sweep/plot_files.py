@@ -15,11 +15,11 @@ helper that fails or dies leaves its figures to this process, which renders them
 from __future__ import annotations
 
 import contextlib
-import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from ..files import atomic_write_bytes
+from ..halfspace.transforms import available_cores
 from ..local_pool import pool_context, processes_starting
 from .plots import figure_builders, render_pngs
 from .store import StudyStore
@@ -37,8 +37,7 @@ def write_plots(table, study, store: StudyStore, helper: bool = False) -> list[P
     """
     builders = figure_builders(table, study, store)
     names = list(builders)
-    several_cores = len(os.sched_getaffinity(0)) > 1 if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1) > 1
-    theirs = names[len(names) // 2:] if helper and several_cores and len(names) >= HELPER_FROM else []
+    theirs = names[len(names) // 2:] if helper and available_cores() > 1 and len(names) >= HELPER_FROM else []
     with _helper_process(table, study, store.root, theirs) as helper_pngs:
         pngs = render_pngs(builders, names[: len(names) - len(theirs)])
         received = helper_pngs()
