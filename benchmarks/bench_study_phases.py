@@ -4,7 +4,7 @@
         [--json out/bench_study_phases.json]
 
 The study of ``bench_small.py`` (Manchester A-2.2 placements with load steps, 0.2 mm cells)
-run inline (``executor="inline"``, one Taichi thread, as a pool worker runs) in a fresh process
+run inline (``executor="inline"``, one Taichi thread and one BLAS thread, as a pool worker runs) in a fresh process
 per version and round, interleaved (who goes first alternates); the reference is the commit ``--reference-commit``
 extracted with ``git archive`` and run with that folder first on ``sys.path``. What a worker
 does before its first case is timed first: the import of its modules
@@ -42,6 +42,11 @@ PHASE_SCRIPT = r"""
 import json, os, sys, time
 os.environ["TI_CPU_MAX_NUM_THREADS"] = "1"
 os.environ["ENABLE_TAICHI_HEADER_PRINT"] = "False"
+# One BLAS thread, as tcontact.local_pool.worker_environment gives a pool worker: with the
+# default two, OpenBLAS's second thread spins after each call (numpy.linalg.eigh of the
+# curvatures) and doubled every CPU time here (5.2 s of CPU in a 2.8 s inline study, measured).
+for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[name] = "1"
 mapping, out = json.loads(sys.argv[1])
 c0, w0 = time.process_time(), time.perf_counter()
 import tcontact.casework.worker
@@ -83,13 +88,16 @@ timed(gap, "build_gap", "patch gaps")
 timed(grid, "solve_constrained", "grid CG")
 for owner in (gap, methods, grid):
     timed(owner, "solve_grid", "grid solve")
-timed(StudyStore, "write_case", "storing")
+for name in ("write_cases", "write_case"):  # write_cases (a group of cases) since 90a1bad
+    if hasattr(StudyStore, name):
+        timed(StudyStore, name, "storing")
 study = study_from_mapping(mapping)
 c0 = time.process_time()
 report = run_study(study, out, executor="inline", progress=False, write_outputs=False)
 total = time.process_time() - c0
 assert report.complete, report
 cpu["grid, the rest"] = cpu.pop("grid solve") - cpu["grid CG"]
+cpu.setdefault("storing", 0.0)
 cpu["other"] = total - sum(cpu.values())
 import tcontact
 print(json.dumps({"tcontact": tcontact.__file__, "study_cpu_s": total, "phases_cpu_s": cpu,
