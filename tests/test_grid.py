@@ -219,13 +219,17 @@ def test_iterations_stay_nearly_flat_under_refinement(e_star, taichi_cpu):
 
 
 def test_warm_start_and_multilevel_start_reach_the_same_solution_faster(e_star, taichi_cpu):
+    """Against a uniform start on the whole grid (what ``solve_grid`` started from before its Hertz-shaped start)."""
     gap = QuadraticGap(0.46, 0.3)
     settings = GridSettings(cells=96)
-    cold = solve_grid(gap, e_star, load=Q, settings=settings)
+    default = solve_grid(gap, e_star, load=Q, settings=settings)
+    grid = default.pressure
+    uniform = PressureField(grid.x, grid.y, np.ones(grid.shape), np.ones(grid.shape, dtype=bool))
+    cold = solve_grid(gap, e_star, load=Q, settings=settings, initial=uniform)
     previous = solve_grid(gap, e_star, load=0.9 * Q, settings=settings)
     warm = solve_grid(gap, e_star, load=Q, settings=settings, initial=previous.pressure)
     multilevel = solve_grid(gap, e_star, load=Q, settings=GridSettings(cells=96, levels=2))
-    for res in (warm, multilevel):
+    for res in (warm, multilevel, default):
         assert res.pressure.shape == cold.pressure.shape
         np.testing.assert_allclose(res.pressure.pressure, cold.pressure.pressure, atol=2e-6 * cold.summary.p_max)
         assert res.convergence.iterations < cold.convergence.iterations

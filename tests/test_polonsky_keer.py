@@ -8,11 +8,13 @@ with float32 ones. A wrong δ (its sign, a missed point) would leave an error of
 K δ itself, orders above these bounds.
 """
 
+import math
+
 import numpy as np
 import pytest
 
 from tcontact.halfspace.convolution import DCFFTConvolution
-from tcontact.normal.polonsky_keer import REFRESH_EVERY, ConstrainedCG
+from tcontact.normal.polonsky_keer import REFRESH_EVERY, ConstrainedCG, hertz_shaped_start
 
 E_STAR = 1.15e11  # Pa, steel on steel (any positive modulus works)
 
@@ -25,7 +27,10 @@ def hertz_state(dtype, approach=None):
     h = x[None, :] ** 2 / (2 * 0.46) + y[:, None] ** 2 / (2 * 0.3)
     conv = DCFFTConvolution(ny, nx, d, d, E_STAR)
     load = None if approach else 2e3  # N: a patch of about 1.2 × 1.0 mm, well inside the window
-    return ConstrainedCG(h, conv, d * d, E_STAR, load=load, approach=approach, tol=1e-12, search_dtype=dtype)
+    # Uniform (p_init, rescaled to the load); the default Hertz-shaped start of load control would clip little.
+    p_init = np.ones_like(h) if load else None
+    return ConstrainedCG(h, conv, d * d, E_STAR, load=load, approach=approach, tol=1e-12, search_dtype=dtype,
+                         p_init=p_init)
 
 
 @pytest.mark.parametrize("dtype, bound", [(np.float64, 1e-12), (np.float32, 2e-6)])
@@ -51,3 +56,35 @@ def test_in_place_displacement_equals_a_fresh_transform(dtype, bound, approach, 
         np.testing.assert_allclose(sum_g, g[state.p > 0].sum(), rtol=10 * bound, atol=10 * bound * np.abs(g).max())
     # Both kinds of in-place update happened (the uniform start clips most of the window).
     assert moved_with_departures >= 1 and moved_plain >= 1
+
+
+def test_hertz_shaped_start_is_hertz_on_a_circular_gap():
+    """On h = r²/(2R) the start is Hertz's pressure (Johnson, Contact Mechanics, 1985, eqs. 4.22–4.23).
+
+    a = (3PR / (4E*))^(1/3), p₀ = 3P / (2πa²), p = p₀ √(1 − r²/a²): the start's level d must
+    be δ/2 = a²/(2R), so its support is the disc of radius a and its values Hertz's, up to the
+    cells' sampling of the area below each level (0.04 mm cells, a ≈ 2.7 mm: about 67 cells).
+    """
+    radius, load, d = 0.3, 10e3, 4e-5  # m, N, m (cell)
+    n = 160
+    x = (np.arange(n) - 0.5 * (n - 1)) * d
+    r2 = x[None, :] ** 2 + x[:, None] ** 2
+    h = r2 / (2 * radius)
+    p = hertz_shaped_start(h, d * d, E_STAR, load)
+    a = (3 * load * radius / (4 * E_STAR)) ** (1 / 3)
+    p0 = 3 * load / (2 * math.pi * a * a)
+    assert p.sum() * d * d == pytest.approx(load, rel=1e-12)
+    # Measured: area 0.99995 πa², |p − Hertz| at most 0.14 % of p₀ (at the rim), p_max 0.9999 p₀.
+    assert np.count_nonzero(p) * d * d == pytest.approx(math.pi * a * a, rel=0.005)
+    hertz = p0 * np.sqrt(np.clip(1 - r2 / (a * a), 0.0, None))
+    assert np.abs(p - hertz).max() < 0.01 * p0
+    assert p.max() == pytest.approx(p0, rel=0.001)
+
+
+def test_hertz_shaped_start_on_a_flat_gap_is_positive_and_carries_the_load():
+    """A gap of equal values (no level to choose) and one with all cells below the level: still a start."""
+    h = np.zeros((6, 7))
+    for gap in (h, h + np.linspace(0.0, 1e-12, 7)[None, :]):
+        p = hertz_shaped_start(gap, 1e-8, E_STAR, 5e3)
+        assert np.all(p >= 0.0) and p.any()
+        assert p.sum() * 1e-8 == pytest.approx(5e3, rel=1e-12)

@@ -68,18 +68,54 @@ class Outcome:
     force_error_history: list = field(default_factory=list)
 
 
+def hertz_shaped_start(h: np.ndarray, cell_area: float, e_star: float, load: float) -> np.ndarray:
+    """A start (ny, nx) [Pa] of the shape of Hertz's pressure on the gap h [m], carrying ``load`` [N].
+
+    For a Hertz contact (Johnson, Contact Mechanics, 1985, §4.2) the contact area is where the
+    separation h, measured from its minimum, is below half the approach, h < δ/2 (a² = R δ and
+    h(a) = a²/(2R)); the pressure is p₀ √(1 − r²/a²) = c √(δ/2 − h) there; and the load is
+    P = (4/3) E* √R δ^{3/2}, with the area of {h < d} equal to 2π R d. Taking R from the area
+    below each level d of this gap (R = A(d) / (2π d)), the load relation becomes
+    d √A(d) = 3 P √(2π) / (2^{7/2} E*), whose left side grows with d: the level d is the
+    first where it reaches the right side (at least four cells' level, so that the start is
+    no spike). The start is c √(d − h)₊ with c from the load. On a Hertzian gap it is close
+    to the solution; on any gap it is positive where the rigid overlap is deepest, which is
+    where the solution carries most of its load. Measured on the 506 grid solves of the
+    210-case Manchester A-2.2 study at 0.2 mm cells (benchmarks/RESULTS.md): 8319 → 6512
+    iterations against the uniform start over the whole grid, none more, the pressures within
+    4e-8 p_max of those from the uniform start.
+    """
+    rel = h - h.min()
+    levels = np.sort(rel.ravel())
+    # d·√A at d = levels[k] where A = (k + 1) cells; the first level reaching the target.
+    target = 3.0 * load * math.sqrt(2.0 * math.pi) / (2.0**3.5 * e_star)
+    reached = levels * np.sqrt(cell_area * np.arange(1, levels.size + 1))
+    k = int(np.searchsorted(reached, target))
+    if k < levels.size:
+        # Between levels k − 1 and k the area is k cells: d √(k·cell) = target.
+        d = target / math.sqrt(cell_area * max(k, 1))
+        d = min(max(d, levels[k - 1] if k > 0 else 0.0), levels[k])
+    else:  # the whole grid below the level: d from the whole grid's area
+        d = target / math.sqrt(cell_area * levels.size)
+    d = max(d, levels[min(3, levels.size - 1)])
+    p = np.sqrt(np.clip(d - rel, 0.0, None))
+    if not p.any():  # a grid of equal gaps
+        p[...] = 1.0
+    return p * (load / (p.sum() * cell_area))
+
+
 def initial_pressure(
     h: np.ndarray, cell_area: float, e_star: float, load: float | None, approach: float | None,
     p_init: np.ndarray | None,
 ) -> np.ndarray:
-    """A positive start (ny, nx) [Pa]: ``p_init`` (rescaled to the load), else uniform or overlap-shaped."""
+    """A positive start (ny, nx) [Pa]: ``p_init`` (rescaled to the load), else Hertz-shaped (load) or overlap-shaped (approach)."""
     if p_init is not None and p_init.sum() > 0.0:
         p = np.array(p_init, dtype=np.float64, order="C")
         if load is not None:
             p *= load / (p.sum() * cell_area)
         return p
     if load is not None:
-        return np.full(h.shape, load / (h.size * cell_area))
+        return hertz_shaped_start(h, cell_area, e_star, load)
     # Any positive start works; this one has the scale of a patch as large as the overlap.
     overlap = np.clip(approach - h, 0.0, None)
     size = math.sqrt(max(np.count_nonzero(overlap), 1) * cell_area)
@@ -277,4 +313,7 @@ def solve_constrained(
     return state.outcome()
 
 
-__all__ = ["REFRESH_EVERY", "ConstrainedCG", "IterationCallback", "Outcome", "initial_pressure", "solve_constrained"]
+__all__ = [
+    "REFRESH_EVERY", "ConstrainedCG", "IterationCallback", "Outcome", "hertz_shaped_start", "initial_pressure",
+    "solve_constrained",
+]
