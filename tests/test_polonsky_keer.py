@@ -70,7 +70,7 @@ def test_hertz_shaped_start_is_hertz_on_a_circular_gap():
     x = (np.arange(n) - 0.5 * (n - 1)) * d
     r2 = x[None, :] ** 2 + x[:, None] ** 2
     h = r2 / (2 * radius)
-    p = hertz_shaped_start(h, d * d, E_STAR, load)
+    p = hertz_shaped_start(h, d * d, E_STAR, load=load)
     a = (3 * load * radius / (4 * E_STAR)) ** (1 / 3)
     p0 = 3 * load / (2 * math.pi * a * a)
     assert p.sum() * d * d == pytest.approx(load, rel=1e-12)
@@ -81,10 +81,26 @@ def test_hertz_shaped_start_is_hertz_on_a_circular_gap():
     assert p.max() == pytest.approx(p0, rel=0.001)
 
 
+def test_hertz_shaped_start_under_approach_control_is_hertz_on_a_circular_gap():
+    """At approach δ on h = r²/(2R): a = √(Rδ), p₀ = 2aE*/(πR) (Johnson 1985, eqs. 4.22–4.23), 0.04 mm cells."""
+    radius, approach, d = 0.3, 2.4e-5, 4e-5  # m
+    n = 160
+    x = (np.arange(n) - 0.5 * (n - 1)) * d
+    r2 = x[None, :] ** 2 + x[:, None] ** 2
+    p = hertz_shaped_start(r2 / (2 * radius) + 1e-6, d * d, E_STAR, approach=approach + 1e-6)  # any gap minimum
+    a = math.sqrt(radius * approach)
+    p0 = 2 * a * E_STAR / (math.pi * radius)
+    assert np.count_nonzero(p) * d * d == pytest.approx(math.pi * a * a, rel=0.005)
+    hertz = p0 * np.sqrt(np.clip(1 - r2 / (a * a), 0.0, None))
+    assert np.abs(p - hertz).max() < 0.01 * p0
+    assert p.sum() * d * d == pytest.approx(4 / 3 * E_STAR * math.sqrt(radius) * approach**1.5, rel=0.005)
+    assert hertz_shaped_start(r2, d * d, E_STAR, approach=-1e-6) is None  # no overlap: no shape
+
+
 def test_hertz_shaped_start_on_a_flat_gap_is_positive_and_carries_the_load():
     """A gap of equal values (no level to choose) and one with all cells below the level: still a start."""
     h = np.zeros((6, 7))
     for gap in (h, h + np.linspace(0.0, 1e-12, 7)[None, :]):
-        p = hertz_shaped_start(gap, 1e-8, E_STAR, 5e3)
+        p = hertz_shaped_start(gap, 1e-8, E_STAR, load=5e3)
         assert np.all(p >= 0.0) and p.any()
         assert p.sum() * 1e-8 == pytest.approx(5e3, rel=1e-12)

@@ -81,7 +81,8 @@ class GridSettings:
             cells than this along its shorter extent.
         allow_unconverged: return a result with ``converged=False`` instead of raising.
         levels: with 2 or more, a solve on a grid of twice the cell size (recursively) gives
-            the start of this one (multilevel start); 1 starts from uniform pressure. None
+            the start of this one (multilevel start); 1 starts from a Hertz-shaped pressure
+            (:func:`tcontact.normal.polonsky_keer.hertz_shaped_start`). None
             (default): as many levels (at most 3) as keep the coarsest grid at >= 96 cells
             along its shorter side — measured 29 → 12 fine-level iterations and 1.6× less
             time at 1024² on Hertz and S1002/UIC60 patches (benchmarks/bench_iterations.py).

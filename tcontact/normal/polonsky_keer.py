@@ -68,25 +68,38 @@ class Outcome:
     force_error_history: list = field(default_factory=list)
 
 
-def hertz_shaped_start(h: np.ndarray, cell_area: float, e_star: float, load: float) -> np.ndarray:
-    """A start (ny, nx) [Pa] of the shape of Hertz's pressure on the gap h [m], carrying ``load`` [N].
+def hertz_shaped_start(h: np.ndarray, cell_area: float, e_star: float, *, load: float | None = None,
+                       approach: float | None = None) -> np.ndarray | None:
+    """A start (ny, nx) [Pa] of the shape of Hertz's pressure on the gap h [m], for ``load`` [N] or ``approach`` [m].
 
     For a Hertz contact (Johnson, Contact Mechanics, 1985, §4.2) the contact area is where the
     separation h, measured from its minimum, is below half the approach, h < δ/2 (a² = R δ and
-    h(a) = a²/(2R)); the pressure is p₀ √(1 − r²/a²) = c √(δ/2 − h) there; and the load is
-    P = (4/3) E* √R δ^{3/2}, with the area of {h < d} equal to 2π R d. Taking R from the area
-    below each level d of this gap (R = A(d) / (2π d)), the load relation becomes
-    d √A(d) = 3 P √(2π) / (2^{7/2} E*), whose left side grows with d: the level d is the
-    first where it reaches the right side (at least four cells' level, so that the start is
-    no spike). The start is c √(d − h)₊ with c from the load. On a Hertzian gap it is close
-    to the solution; on any gap it is positive where the rigid overlap is deepest, which is
-    where the solution carries most of its load. Measured on the 506 grid solves of the
-    210-case Manchester A-2.2 study at 0.2 mm cells (benchmarks/RESULTS.md): 8319 → 6512
-    iterations against the uniform start over the whole grid, none more, the pressures within
-    4e-8 p_max of those from the uniform start.
+    h(a) = a²/(2R)); the pressure there is p₀ √(1 − r²/a²) = c √(δ/2 − h) with
+    c = 2√2 E* / (π √R) (p₀ = 2 a E* / (π R)); the load is P = (4/3) E* √R δ^{3/2}; and the
+    area below a level d is A(d) = 2π R d. This start takes R from the area below the level of
+    this gap, R = A(d) / (2π d):
+
+    - under approach control d = (δ − min h)/2, and the start is c √(d − h)₊ (None where the
+      approach does not reach the gap: no overlap to shape it);
+    - under load control the load relation becomes d √A(d) = 3 P √(2π) / (2^{7/2} E*), whose
+      left side grows with d: d is the first level where it reaches the right side (at least
+      four cells' level, so that the start is no spike), and c carries the load.
+
+    On a Hertzian gap it is close to the solution; on any gap it is positive where the rigid
+    overlap is deepest, which is where the solution carries most of its load. Measured on the
+    grid solves of the 210-case Manchester A-2.2 study at 0.2 mm cells (benchmarks/RESULTS.md):
+    its 452 load-controlled solves take 5629 iterations against 7458 from a uniform start over
+    the whole grid (none more), the pressures within 4.1e-8 p_max of those.
     """
     rel = h - h.min()
     levels = np.sort(rel.ravel())
+    if approach is not None:
+        d = 0.5 * (approach - float(h.min()))
+        if not d > 0.0:
+            return None
+        area = cell_area * max(int(np.searchsorted(levels, d)), 1)
+        c = 2.0 * math.sqrt(2.0) * e_star / (math.pi * math.sqrt(area / (2.0 * math.pi * d)))
+        return c * np.sqrt(np.clip(d - rel, 0.0, None))
     # d·√A at d = levels[k] where A = (k + 1) cells; the first level reaching the target.
     target = 3.0 * load * math.sqrt(2.0 * math.pi) / (2.0**3.5 * e_star)
     reached = levels * np.sqrt(cell_area * np.arange(1, levels.size + 1))
@@ -108,19 +121,18 @@ def initial_pressure(
     h: np.ndarray, cell_area: float, e_star: float, load: float | None, approach: float | None,
     p_init: np.ndarray | None,
 ) -> np.ndarray:
-    """A positive start (ny, nx) [Pa]: ``p_init`` (rescaled to the load), else Hertz-shaped (load) or overlap-shaped (approach)."""
+    """A positive start (ny, nx) [Pa]: ``p_init`` (rescaled to the load), else Hertz-shaped (:func:`hertz_shaped_start`)."""
     if p_init is not None and p_init.sum() > 0.0:
         p = np.array(p_init, dtype=np.float64, order="C")
         if load is not None:
             p *= load / (p.sum() * cell_area)
         return p
     if load is not None:
-        return hertz_shaped_start(h, cell_area, e_star, load)
-    # Any positive start works; this one has the scale of a patch as large as the overlap.
-    overlap = np.clip(approach - h, 0.0, None)
-    size = math.sqrt(max(np.count_nonzero(overlap), 1) * cell_area)
-    p = overlap * e_star / size
-    if not p.any():
+        return hertz_shaped_start(h, cell_area, e_star, load=load)
+    p = hertz_shaped_start(h, cell_area, e_star, approach=approach)
+    if p is None or not p.any():
+        # The approach does not reach the gap: one cell at its minimum (the solve then finds no contact).
+        p = np.zeros(h.shape)
         p.flat[np.argmin(h)] = e_star * approach / math.sqrt(cell_area)
     return p
 
