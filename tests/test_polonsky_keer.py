@@ -59,7 +59,7 @@ def test_in_place_displacement_equals_a_fresh_transform(dtype, bound, approach, 
 
 
 def test_hertz_shaped_start_is_hertz_on_a_circular_gap():
-    """On h = r²/(2R) the start is Hertz's pressure (Johnson, Contact Mechanics, 1985, eqs. 4.22–4.23).
+    """On h = r²/(2R) the start is Hertz's pressure (Johnson, Contact Mechanics, 1985, §4.2).
 
     a = (3PR / (4E*))^(1/3), p₀ = 3P / (2πa²), p = p₀ √(1 − r²/a²): the start's level d must
     be δ/2 = a²/(2R), so its support is the disc of radius a and its values Hertz's, up to the
@@ -82,7 +82,7 @@ def test_hertz_shaped_start_is_hertz_on_a_circular_gap():
 
 
 def test_hertz_shaped_start_under_approach_control_is_hertz_on_a_circular_gap():
-    """At approach δ on h = r²/(2R): a = √(Rδ), p₀ = 2aE*/(πR) (Johnson 1985, eqs. 4.22–4.23), 0.04 mm cells."""
+    """At approach δ on h = r²/(2R): a = √(Rδ), p₀ = 2aE*/(πR) (Johnson, Contact Mechanics, 1985, §4.2), 0.04 mm cells."""
     radius, approach, d = 0.3, 2.4e-5, 4e-5  # m
     n = 160
     x = (np.arange(n) - 0.5 * (n - 1)) * d
