@@ -12,9 +12,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tcontact.halfspace.convolution import DCFFTConvolution
-from tcontact.normal.polonsky_keer import REFRESH_EVERY, ConstrainedCG, hertz_shaped_start
+from tcontact.normal.polonsky_keer import REFRESH_EVERY, ConstrainedCG, hertz_shaped_start, initial_pressure
 
 E_STAR = 1.15e11  # Pa, steel on steel (any positive modulus works)
 
@@ -104,3 +106,29 @@ def test_hertz_shaped_start_on_a_flat_gap_is_positive_and_carries_the_load():
         p = hertz_shaped_start(gap, 1e-8, E_STAR, load=5e3)
         assert np.all(p >= 0.0) and p.any()
         assert p.sum() * 1e-8 == pytest.approx(5e3, rel=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    shape=st.tuples(st.integers(1, 40), st.integers(1, 40)),
+    curvature=st.tuples(st.floats(0.0, 50.0), st.floats(0.0, 50.0)),  # 1/m, 0: flat along that axis
+    roughness=st.floats(0.0, 1e-5),  # m
+    offset=st.floats(-1e-3, 1e-3),  # m: the gap's minimum need not be 0
+    load=st.floats(1.0, 1e6),  # N
+    cell=st.floats(1e-5, 1e-3),  # m
+    seed=st.integers(0, 2**16),
+)
+def test_hertz_shaped_start_is_a_positive_start_carrying_the_load_on_any_gap(shape, curvature, roughness, offset,
+                                                                            load, cell, seed):
+    """Whatever the gap (flat, one row, rough, shifted), the start is finite, >= 0 and not all zero; under load control it carries the load."""
+    ny, nx = shape
+    x = (np.arange(nx) - 0.5 * (nx - 1)) * cell
+    y = (np.arange(ny) - 0.5 * (ny - 1)) * cell
+    h = 0.5 * curvature[0] * x[None, :] ** 2 + 0.5 * curvature[1] * y[:, None] ** 2 + offset
+    h = h + roughness * np.random.default_rng(seed).random((ny, nx))
+    p = hertz_shaped_start(h, cell * cell, E_STAR, load=load)
+    assert p.shape == (ny, nx) and np.all(np.isfinite(p)) and np.all(p >= 0.0) and p.any()
+    assert p.sum() * cell * cell == pytest.approx(load, rel=1e-12)
+    # Under approach control (an approach reaching 1 µm into the gap): finite, >= 0, not all zero.
+    p = initial_pressure(h, cell * cell, E_STAR, None, float(h.min()) + 1e-6, None)
+    assert p.shape == (ny, nx) and np.all(np.isfinite(p)) and np.all(p >= 0.0) and p.any()
