@@ -4,8 +4,9 @@ Each subcommand lives in its own module of this package with ``add_parser(subpar
 and ``run(args) -> int``; :data:`SUBCOMMANDS` lists them. Railway units at this edge: a bare
 number is mm, N or MPa; suffixes (``100kN``, ``210GPa``, ``0.1mm``) override.
 
-Exit status: 0 ok, 2 usage, 3 invalid input (also a file that cannot be read or written),
-4 not converged, 130 interrupted (Ctrl-C), 141 output pipe closed by the reader.
+Exit status (:mod:`tcontact.cli.exits`): 0 ok, 2 usage, 3 invalid input (also a file that
+cannot be read or written), 4 not converged, 5 failed cases of a study, 130 interrupted
+(Ctrl-C), 141 output pipe closed by the reader.
 """
 
 from __future__ import annotations
@@ -22,13 +23,7 @@ from ..errors import DomainTooSmallError, InvalidInputError, NoContactError, Not
 from ..interrupts import sigint_deferred
 from ..local_pool import start_forkserver
 from .commands import SUBCOMMANDS
-
-EXIT_OK, EXIT_USAGE, EXIT_INVALID, EXIT_NOT_CONVERGED = 0, 2, 3, 4
-#: Ctrl-C (128 + SIGINT), as a shell reports a process ended by it.
-EXIT_INTERRUPTED = 130
-#: The reader of stdout went away (128 + SIGPIPE), as a shell reports it.
-EXIT_BROKEN_PIPE = 141
-
+from .exits import EXIT_BROKEN_PIPE, EXIT_INTERRUPTED, EXIT_INVALID, EXIT_NOT_CONVERGED, EXIT_USAGE
 
 # A value that starts with '-' but is a number, a range or a list of them, with or without
 # a unit: -2, -2mm, -.5, -1e-3, -10:10:1, -2:2:0.5mm, -5,0,5, -5kN, -inf, -nan.

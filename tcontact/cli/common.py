@@ -13,6 +13,7 @@ from pathlib import Path
 from ..errors import InvalidInputError, NotConvergedError
 from ..materials import Material, combined_modulus
 from ..units import KINDS, parse_quantity
+from .exits import EXIT_INVALID, EXIT_NOT_CONVERGED
 
 #: What a bare number on the command line means, for the help texts.
 BARE_UNITS = "a bare number is mm, N or MPa"
@@ -34,9 +35,6 @@ def positive(text: str, kind: str, what: str) -> float:
         raise InvalidInputError(f"{what} {text} must be > 0 (a {KINDS[kind].name} in {unit} or with a unit)")
     return value
 
-
-#: Exit statuses of a partly failed run (as in :mod:`tcontact.cli`).
-EXIT_INVALID, EXIT_NOT_CONVERGED = 3, 4
 
 
 def failure_status(current: int, exc: Exception) -> int:

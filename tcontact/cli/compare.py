@@ -30,9 +30,9 @@ from ..units import parse_force, parse_length, parse_stress, parse_values
 from ..viz.recording import add_recording_arguments, recording_from_args
 from .commands import SUBCOMMANDS
 from .common import add_material_arguments, check_output_file, format_table, print_json
+from .exits import EXIT_CASES_FAILED, EXIT_NOT_CONVERGED
 
 SWEEP_METHODS = ("hertz", "strip", "kp", "kpec", "grid")
-EXIT_NOT_CONVERGED, EXIT_CASES_FAILED = 4, 5
 
 #: Options of one study only: option -> (argparse dest, study it belongs to).
 TAB1_ONLY = {"--load": "load", "--cell": "cell"}

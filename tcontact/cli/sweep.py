@@ -25,10 +25,8 @@ from ..sweep.recording import check_recordable
 from ..sweep.study import load_study, study_from_mapping
 from ..viz.recording import add_recording_arguments, recording_from_args
 from .commands import SUBCOMMANDS
+from .exits import EXIT_CASES_FAILED, EXIT_INTERRUPTED
 from .profile_options import add_profile_arguments, profile_overrides
-
-EXIT_CASES_FAILED = 5
-EXIT_INTERRUPTED = 130
 
 
 def add_parser(subparsers) -> None:
