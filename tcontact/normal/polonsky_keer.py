@@ -92,15 +92,15 @@ def hertz_shaped_start(h: np.ndarray, cell_area: float, e_star: float, *, load: 
     the whole grid (none more), the pressures within 4.1e-8 p_max of those.
     """
     rel = h - h.min()
-    levels = np.sort(rel.ravel())
     if approach is not None:
         d = 0.5 * (approach - float(h.min()))
         if not d > 0.0:
             return None
-        area = cell_area * max(int(np.searchsorted(levels, d)), 1)
+        area = cell_area * max(int(np.count_nonzero(rel < d)), 1)
         c = 2.0 * math.sqrt(2.0) * e_star / (math.pi * math.sqrt(area / (2.0 * math.pi * d)))
         return c * np.sqrt(np.clip(d - rel, 0.0, None))
     # d·√A at d = levels[k] where A = (k + 1) cells; the first level reaching the target.
+    levels = np.sort(rel.ravel())
     target = 3.0 * load * math.sqrt(2.0 * math.pi) / (2.0**3.5 * e_star)
     reached = levels * np.sqrt(cell_area * np.arange(1, levels.size + 1))
     k = int(np.searchsorted(reached, target))
